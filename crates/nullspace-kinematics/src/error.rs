@@ -1,0 +1,125 @@
+//! Typed errors of robot loading and kinematics.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while loading a robot or evaluating its kinematics.
+///
+/// Every variant names the file, link, joint or field at fault, so that a user can fix their
+/// description without reading our code.
+#[derive(Debug, thiserror::Error)]
+pub enum KinematicsError {
+    /// A file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Io {
+        /// The file that could not be read.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// urdf-rs rejected the URDF (malformed XML or a missing required element).
+    #[error("cannot parse URDF {}: {message}", path.display())]
+    UrdfParse {
+        /// The URDF file (or `<string>` when parsed from memory).
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The robot manifest is not valid TOML or does not match the manifest format.
+    #[error("invalid robot manifest {}: {message}", path.display())]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// What is wrong, with the field at fault.
+        message: String,
+    },
+    /// A link named by the user does not exist in the URDF.
+    #[error("{}: link `{link}` ({role}) does not exist in the URDF", path.display())]
+    UnknownLink {
+        /// The URDF file.
+        path: PathBuf,
+        /// The missing link.
+        link: String,
+        /// Which role the link was asked to play (`base link`, `tip link`).
+        role: &'static str,
+    },
+    /// The tip link is not a descendant of the base link.
+    #[error("{}: tip link `{tip}` is not below base link `{base}` in the URDF tree", path.display())]
+    TipNotBelowBase {
+        /// The URDF file.
+        path: PathBuf,
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+    },
+    /// A joint on the chain has a kind we cannot control (planar, floating, spherical) or is a mimic joint.
+    #[error("{}: joint `{joint}` on the chain from `{base}` to `{tip}` is {kind}, which is not supported (only revolute, continuous, prismatic and fixed joints)", path.display())]
+    UnsupportedJoint {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint at fault.
+        joint: String,
+        /// Its kind as URDF names it.
+        kind: String,
+        /// Base link of the chain.
+        base: String,
+        /// Tip link of the chain.
+        tip: String,
+    },
+    /// The URDF tree is not a tree (several roots, a link with two parents, a cycle).
+    #[error("{}: {message}", path.display())]
+    MalformedTree {
+        /// The URDF file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A numeric field is NaN, infinite where a finite value is needed, or out of its range.
+    #[error("{context}: field `{field}` is {value}, {expected}")]
+    InvalidValue {
+        /// Where the value comes from (file, joint).
+        context: String,
+        /// The field at fault.
+        field: String,
+        /// The value found.
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// An override or option names a joint that is not on the chain.
+    #[error(
+        "{context}: joint `{joint}` is not a moving joint of the chain (moving joints: {known})"
+    )]
+    UnknownJoint {
+        /// Where the name comes from.
+        context: String,
+        /// The unknown joint.
+        joint: String,
+        /// The joints that exist.
+        known: String,
+    },
+    /// A vector passed to a kinematics routine has the wrong length.
+    #[error("{what} has {found} entries, but the robot `{robot}` has {expected}")]
+    DimensionMismatch {
+        /// The robot.
+        robot: String,
+        /// Which vector (`q`, `v`, `data`).
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Length found.
+        found: usize,
+    },
+    /// A state vector contains NaN or infinity.
+    #[error("{what}[{index}] (`{name}`) is {value}; kinematics needs finite values")]
+    NonFinite {
+        /// Which vector.
+        what: &'static str,
+        /// Index of the bad entry.
+        index: usize,
+        /// Name of the coordinate or input.
+        name: String,
+        /// The value.
+        value: f64,
+    },
+}

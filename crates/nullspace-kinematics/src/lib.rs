@@ -1,0 +1,51 @@
+//! Robot models for nullspace: URDF chains on mobile bases, forward kinematics and Jacobians.
+//!
+//! * [`Robot`] — immutable model (`Send + Sync`): a [`BaseKind`] and an arm [`Chain`] loaded
+//!   from URDF, with names and [`Limits`]; built from a `robot.toml` manifest
+//!   ([`RobotManifest`]) or from a bare URDF.
+//! * [`KinematicsData`] — the per-step buffers; [`KinematicModel::compute`] writes forward
+//!   kinematics and the 6 x nv Jacobian into it without allocating.
+//! * [`AkashaModel`] — the paper's robot in closed form, for cross-checking the URDF path.
+//!
+//! Coordinates `q` are the base pose then the arm joints; inputs `v` are the base velocity
+//! inputs then the joint rates; `q_dot = S(q) v` and the Jacobian is always with respect to `v`.
+
+mod akasha;
+mod base;
+mod chain;
+mod error;
+mod manifest;
+mod model;
+mod robot;
+mod urdf;
+
+pub use akasha::{AkashaDimensions, AkashaModel};
+pub use base::BaseKind;
+pub use chain::{Chain, Joint, JointKind};
+pub use error::KinematicsError;
+pub use manifest::{BaseSpec, JointLimitOverride, RobotManifest};
+pub use model::{KinematicModel, KinematicsData, Limits};
+pub use robot::Robot;
+pub use urdf::UrdfDocument;
+
+/// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
+/// `base_link` or the root to `tip_link`, which a bare URDF requires).
+pub fn load_robot(
+    path: impl AsRef<std::path::Path>,
+    base_link: Option<&str>,
+    tip_link: Option<&str>,
+) -> Result<Robot, KinematicsError> {
+    let path = path.as_ref();
+    let is_urdf = path
+        .extension()
+        .is_some_and(|ext| ext.eq_ignore_ascii_case("urdf") || ext.eq_ignore_ascii_case("xml"));
+    if is_urdf {
+        let tip = tip_link.ok_or_else(|| KinematicsError::Manifest {
+            path: path.to_path_buf(),
+            message: "a bare URDF needs the tip link (--tip LINK)".into(),
+        })?;
+        Robot::from_urdf_file(path, base_link, tip)
+    } else {
+        Robot::from_manifest(path)
+    }
+}

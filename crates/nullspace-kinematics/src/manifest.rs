@@ -1,0 +1,131 @@
+//! The robot manifest `robot.toml`: what URDF cannot say (which link is a mobile base, and of what kind).
+//!
+//! ```toml
+//! name = "akasha"
+//! urdf = "akasha.urdf"        # relative to this file
+//! tip_link = "tool"
+//!
+//! [base]
+//! kind = "unicycle"           # fixed | unicycle | omnidirectional
+//! link = "base_link"
+//! max_linear_velocity = 0.6   # m/s (u, or vx and vy each)
+//! max_angular_velocity = 1.5  # rad/s
+//!
+//! [joint_limits.q2]           # optional overrides of the URDF limits
+//! lower = -0.35
+//! upper = 2.8
+//! velocity = 1.5
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::{BaseKind, KinematicsError};
+
+/// The parsed `robot.toml`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotManifest {
+    /// Robot name (defaults to the URDF's robot name).
+    pub name: Option<String>,
+    /// Path of the URDF, relative to the manifest.
+    pub urdf: PathBuf,
+    /// The link whose origin is the tool point.
+    pub tip_link: String,
+    /// The platform.
+    #[serde(default)]
+    pub base: BaseSpec,
+    /// Overrides of joint limits, by joint name.
+    #[serde(default)]
+    pub joint_limits: BTreeMap<String, JointLimitOverride>,
+}
+
+/// The `[base]` table of a manifest.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseSpec {
+    /// Kind of platform.
+    pub kind: BaseKind,
+    /// Link that is the base reference frame (defaults to the URDF root link).
+    pub link: Option<String>,
+    /// Largest forward (and, for omnidirectional bases, sideways) speed in m/s.
+    pub max_linear_velocity: Option<f64>,
+    /// Largest turn rate in rad/s.
+    pub max_angular_velocity: Option<f64>,
+}
+
+impl Default for BaseSpec {
+    fn default() -> Self {
+        BaseSpec {
+            kind: BaseKind::Fixed,
+            link: None,
+            max_linear_velocity: None,
+            max_angular_velocity: None,
+        }
+    }
+}
+
+/// Overrides of one joint's limits; absent fields keep the URDF's values.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimitOverride {
+    /// Lower position limit.
+    pub lower: Option<f64>,
+    /// Upper position limit.
+    pub upper: Option<f64>,
+    /// Largest absolute velocity.
+    pub velocity: Option<f64>,
+}
+
+impl RobotManifest {
+    /// Reads a manifest; relative paths inside it are resolved against its folder.
+    pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut manifest: RobotManifest =
+            toml::from_str(&text).map_err(|err| KinematicsError::Manifest {
+                path: path.to_path_buf(),
+                message: err.to_string().trim_end().to_string(),
+            })?;
+        if manifest.urdf.is_relative() {
+            let folder = path.parent().unwrap_or_else(|| Path::new("."));
+            manifest.urdf = folder.join(&manifest.urdf);
+        }
+        manifest.validate(path)?;
+        Ok(manifest)
+    }
+
+    fn validate(&self, path: &Path) -> Result<(), KinematicsError> {
+        let context = path.display().to_string();
+        let positive = |field: &str, value: Option<f64>| match value {
+            Some(v) if !(v > 0.0) => Err(KinematicsError::InvalidValue {
+                context: context.clone(),
+                field: field.to_string(),
+                value: v,
+                expected: "a positive number (or +inf, or omit it)",
+            }),
+            _ => Ok(()),
+        };
+        positive("base.max_linear_velocity", self.base.max_linear_velocity)?;
+        positive("base.max_angular_velocity", self.base.max_angular_velocity)?;
+        for (joint, limits) in &self.joint_limits {
+            positive(&format!("joint_limits.{joint}.velocity"), limits.velocity)?;
+            for (field, value) in [("lower", limits.lower), ("upper", limits.upper)] {
+                if let Some(v) = value.filter(|v| v.is_nan()) {
+                    return Err(KinematicsError::InvalidValue {
+                        context: context.clone(),
+                        field: format!("joint_limits.{joint}.{field}"),
+                        value: v,
+                        expected: "a number",
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,262 @@
+//! The general robot model: a mobile base carrying a serial chain loaded from URDF.
+
+use std::path::Path;
+
+use nalgebra::DVector;
+
+use crate::manifest::RobotManifest;
+use crate::model::{KinematicModel, KinematicsData, Limits, check_state};
+use crate::urdf::UrdfDocument;
+use crate::{BaseKind, Chain, KinematicsError};
+
+/// Immutable robot model (`Send + Sync`): base kind, arm chain, names and limits.
+///
+/// ```
+/// use nullspace_kinematics::{BaseKind, KinematicModel, Robot, UrdfDocument};
+/// let urdf = r#"<robot name="one">
+///   <link name="base"/><link name="tool"/>
+///   <joint name="j1" type="revolute"><parent link="base"/><child link="tool"/>
+///     <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+///     <limit lower="-1" upper="1" velocity="2" effort="1"/></joint>
+/// </robot>"#;
+/// let doc = UrdfDocument::parse(urdf, "one.urdf").unwrap();
+/// let robot = Robot::from_urdf(&doc, "base", "tool", BaseKind::Unicycle).unwrap();
+/// assert_eq!(robot.coordinate_names(), ["x", "y", "psi", "j1"]);
+/// assert_eq!(robot.input_names(), ["u", "w", "j1"]);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Robot {
+    name: String,
+    base: BaseKind,
+    chain: Chain,
+    coordinates: Vec<String>,
+    inputs: Vec<String>,
+    limits: Limits,
+}
+
+impl Robot {
+    /// A robot from a chain and a base kind, with the chain's joint limits and unlimited base.
+    pub fn new(name: impl Into<String>, base: BaseKind, chain: Chain) -> Self {
+        let coordinates: Vec<String> = base
+            .coordinate_names()
+            .iter()
+            .map(|s| s.to_string())
+            .chain(chain.joints.iter().map(|j| j.name.clone()))
+            .collect();
+        let inputs: Vec<String> = base
+            .input_names()
+            .iter()
+            .map(|s| s.to_string())
+            .chain(chain.joints.iter().map(|j| j.name.clone()))
+            .collect();
+        let mut limits = Limits::unlimited(coordinates.len(), inputs.len());
+        let (nqb, nvb) = (base.coordinate_count(), base.input_count());
+        for (i, joint) in chain.joints.iter().enumerate() {
+            limits.position_lower[nqb + i] = joint.lower;
+            limits.position_upper[nqb + i] = joint.upper;
+            limits.velocity[nvb + i] = joint.max_velocity;
+        }
+        Robot {
+            name: name.into(),
+            base,
+            chain,
+            coordinates,
+            inputs,
+            limits,
+        }
+    }
+
+    /// The chain from `base_link` to `tip_link` of a URDF, on a base of the given kind.
+    pub fn from_urdf(
+        doc: &UrdfDocument,
+        base_link: &str,
+        tip_link: &str,
+        base: BaseKind,
+    ) -> Result<Self, KinematicsError> {
+        let chain = doc.chain(base_link, tip_link)?;
+        Ok(Robot::new(doc.robot.name.clone(), base, chain))
+    }
+
+    /// Loads a robot from its manifest (`robot.toml`) and the URDF it names.
+    pub fn from_manifest(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
+        let path = path.as_ref();
+        let manifest = RobotManifest::read(path)?;
+        let doc = UrdfDocument::read(&manifest.urdf)?;
+        let base_link = match &manifest.base.link {
+            Some(link) => link.clone(),
+            None => doc.root_link()?.to_string(),
+        };
+        let mut robot = Robot::from_urdf(&doc, &base_link, &manifest.tip_link, manifest.base.kind)?;
+        if let Some(name) = &manifest.name {
+            robot.name = name.clone();
+        }
+        robot.set_base_limits(
+            manifest.base.max_linear_velocity.unwrap_or(f64::INFINITY),
+            manifest.base.max_angular_velocity.unwrap_or(f64::INFINITY),
+        );
+        for (joint, limits) in &manifest.joint_limits {
+            let context = format!("{}: joint_limits", path.display());
+            robot.override_joint_limits(
+                &context,
+                joint,
+                limits.lower,
+                limits.upper,
+                limits.velocity,
+            )?;
+        }
+        Ok(robot)
+    }
+
+    /// A fixed-base robot from a bare URDF: the chain from `base_link` (default: the root link) to `tip_link`.
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        base_link: Option<&str>,
+        tip_link: &str,
+    ) -> Result<Self, KinematicsError> {
+        let doc = UrdfDocument::read(path)?;
+        let base = match base_link {
+            Some(link) => link.to_string(),
+            None => doc.root_link()?.to_string(),
+        };
+        Robot::from_urdf(&doc, &base, tip_link, BaseKind::Fixed)
+    }
+
+    /// Sets the platform's velocity limits (linear applies to `u`, or to `vx` and `vy` each).
+    pub fn set_base_limits(&mut self, max_linear: f64, max_angular: f64) {
+        match self.base {
+            BaseKind::Fixed => {}
+            BaseKind::Unicycle => {
+                self.limits.velocity[0] = max_linear;
+                self.limits.velocity[1] = max_angular;
+            }
+            BaseKind::Omnidirectional => {
+                self.limits.velocity[0] = max_linear;
+                self.limits.velocity[1] = max_linear;
+                self.limits.velocity[2] = max_angular;
+            }
+        }
+    }
+
+    /// Replaces some limits of the moving joint `joint`; `None` keeps the current value.
+    pub fn override_joint_limits(
+        &mut self,
+        context: &str,
+        joint: &str,
+        lower: Option<f64>,
+        upper: Option<f64>,
+        velocity: Option<f64>,
+    ) -> Result<(), KinematicsError> {
+        let index = self
+            .chain
+            .joints
+            .iter()
+            .position(|j| j.name == joint)
+            .ok_or_else(|| KinematicsError::UnknownJoint {
+                context: context.to_string(),
+                joint: joint.to_string(),
+                known: self
+                    .chain
+                    .joints
+                    .iter()
+                    .map(|j| j.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })?;
+        let (qi, vi) = (
+            self.base.coordinate_count() + index,
+            self.base.input_count() + index,
+        );
+        let lo = lower.unwrap_or(self.limits.position_lower[qi]);
+        let hi = upper.unwrap_or(self.limits.position_upper[qi]);
+        if lo > hi {
+            return Err(KinematicsError::InvalidValue {
+                context: format!("{context}.{joint}"),
+                field: "lower".into(),
+                value: lo,
+                expected: "a lower limit not above the upper limit",
+            });
+        }
+        self.limits.position_lower[qi] = lo;
+        self.limits.position_upper[qi] = hi;
+        if let Some(v) = velocity {
+            self.limits.velocity[vi] = v;
+        }
+        let j = &mut self.chain.joints[index];
+        (j.lower, j.upper, j.max_velocity) = (lo, hi, self.limits.velocity[vi]);
+        Ok(())
+    }
+
+    /// The arm chain.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// A configuration in the middle of every limited range (zero where unlimited).
+    pub fn neutral_configuration(&self) -> DVector<f64> {
+        DVector::from_iterator(
+            self.nq(),
+            self.limits
+                .position_lower
+                .iter()
+                .zip(self.limits.position_upper.iter())
+                .map(|(&lo, &hi)| {
+                    if lo.is_finite() && hi.is_finite() {
+                        0.5 * (lo + hi)
+                    } else {
+                        0.0
+                    }
+                }),
+        )
+    }
+}
+
+impl KinematicModel for Robot {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn base_kind(&self) -> BaseKind {
+        self.base
+    }
+
+    fn coordinate_names(&self) -> &[String] {
+        &self.coordinates
+    }
+
+    fn input_names(&self) -> &[String] {
+        &self.inputs
+    }
+
+    fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    fn new_data(&self) -> KinematicsData {
+        KinematicsData::new(self.chain.joints.len(), self.inputs.len())
+    }
+
+    fn compute(&self, q: &[f64], data: &mut KinematicsData) -> Result<(), KinematicsError> {
+        check_state(self, q, data)?;
+        crate::model::check_len(
+            self,
+            "data (joint frames)",
+            data.joint_frames.len(),
+            self.chain.joints.len(),
+        )?;
+        let nqb = self.base.coordinate_count();
+        let nvb = self.base.input_count();
+        let (pose, joints) = q.split_at(nqb);
+        data.base = self.base.placement(pose);
+        data.tool = self
+            .chain
+            .forward(&data.base, joints, &mut data.joint_frames);
+        let tool = data.tool.translation.vector;
+        let jacobian = &mut data.jacobian;
+        self.base.jacobian_columns(pose, &tool, |i, column| {
+            jacobian.column_mut(i).copy_from_slice(&column);
+        });
+        self.chain
+            .jacobian_columns(&data.joint_frames, &tool, jacobian, nvb);
+        Ok(())
+    }
+}

@@ -1,0 +1,271 @@
+//! Building chains from URDF, exactly as URDF defines origins and axes.
+//!
+//! URDF places each joint frame at `origin` (translation `xyz`, then fixed-axis roll-pitch-yaw
+//! `rpy`, i.e. `Rz(yaw) Ry(pitch) Rx(roll)`) in its parent link frame; the child link frame is the
+//! joint frame moved by the joint's motion about or along `axis` (given in the joint frame).
+//! Meshes, inertias, transmissions, gazebo and unknown tags play no part in kinematics.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::{Chain, Joint, JointKind, KinematicsError};
+
+/// A parsed URDF together with the file it came from (for error messages).
+#[derive(Debug, Clone)]
+pub struct UrdfDocument {
+    /// The parsed robot description.
+    pub robot: urdf_rs::Robot,
+    /// Where it was read from (`<string>` for in-memory documents).
+    pub path: PathBuf,
+}
+
+impl UrdfDocument {
+    /// Reads and parses a URDF file.
+    pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses URDF text; `path` is only used to name the source in errors.
+    pub fn parse(text: &str, path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
+        let path = path.as_ref().to_path_buf();
+        let robot = urdf_rs::read_from_string(text).map_err(|err| KinematicsError::UrdfParse {
+            path: path.clone(),
+            message: err.to_string(),
+        })?;
+        Ok(UrdfDocument { robot, path })
+    }
+
+    /// The root link: the one link that is no joint's child.
+    pub fn root_link(&self) -> Result<&str, KinematicsError> {
+        let children: std::collections::HashSet<&str> = self
+            .robot
+            .joints
+            .iter()
+            .map(|j| j.child.link.as_str())
+            .collect();
+        let roots: Vec<&str> = self
+            .robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|name| !children.contains(name))
+            .collect();
+        match roots.as_slice() {
+            [root] => Ok(root),
+            [] => Err(self.malformed("no root link (every link is some joint's child)".into())),
+            many => Err(self.malformed(format!(
+                "several root links ({}); name the base link explicitly",
+                many.join(", ")
+            ))),
+        }
+    }
+
+    /// The chain of joints from `base_link` down to `tip_link`.
+    ///
+    /// Fixed joints are folded into the next moving joint's origin (or the tip offset).
+    /// Joints elsewhere in the tree, of any kind, are ignored.
+    pub fn chain(&self, base_link: &str, tip_link: &str) -> Result<Chain, KinematicsError> {
+        for (link, role) in [(base_link, "base link"), (tip_link, "tip link")] {
+            if !self.robot.links.iter().any(|l| l.name == link) {
+                return Err(KinematicsError::UnknownLink {
+                    path: self.path.clone(),
+                    link: link.to_string(),
+                    role,
+                });
+            }
+        }
+        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+        for joint in &self.robot.joints {
+            if parent_joint.insert(&joint.child.link, joint).is_some() {
+                return Err(self.malformed(format!(
+                    "link `{}` is the child of more than one joint",
+                    joint.child.link
+                )));
+            }
+        }
+        // Walk up from the tip; the path must reach the base before the root.
+        let mut path = Vec::new();
+        let mut link = tip_link;
+        while link != base_link {
+            let joint = parent_joint
+                .get(link)
+                .ok_or_else(|| KinematicsError::TipNotBelowBase {
+                    path: self.path.clone(),
+                    base: base_link.to_string(),
+                    tip: tip_link.to_string(),
+                })?;
+            if path.len() > self.robot.joints.len() {
+                return Err(self.malformed(format!("the joints above `{tip_link}` form a cycle")));
+            }
+            path.push(*joint);
+            link = &joint.parent.link;
+        }
+        path.reverse();
+
+        let mut joints = Vec::new();
+        let mut pending = Isometry3::identity();
+        for joint in path {
+            let origin = pending * self.origin(joint)?;
+            let kind = match joint.joint_type {
+                urdf_rs::JointType::Fixed => {
+                    pending = origin;
+                    continue;
+                }
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    JointKind::Revolute
+                }
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                ref other => {
+                    return Err(self.unsupported(
+                        joint,
+                        &format!("{other:?}").to_lowercase(),
+                        base_link,
+                        tip_link,
+                    ));
+                }
+            };
+            if joint.mimic.is_some() {
+                return Err(self.unsupported(joint, "a mimic joint", base_link, tip_link));
+            }
+            let (lower, upper, max_velocity) = self.limits(joint)?;
+            joints.push(Joint {
+                name: joint.name.clone(),
+                kind,
+                origin,
+                axis: self.axis(joint)?,
+                lower,
+                upper,
+                max_velocity,
+            });
+            pending = Isometry3::identity();
+        }
+        Ok(Chain {
+            joints,
+            tip: pending,
+            base_link: base_link.to_string(),
+            tip_link: tip_link.to_string(),
+        })
+    }
+
+    fn origin(&self, joint: &urdf_rs::Joint) -> Result<Isometry3<f64>, KinematicsError> {
+        let [x, y, z] = *joint.origin.xyz;
+        let [roll, pitch, yaw] = *joint.origin.rpy;
+        for (field, value) in [
+            ("origin xyz", x),
+            ("origin xyz", y),
+            ("origin xyz", z),
+            ("origin rpy", roll),
+            ("origin rpy", pitch),
+            ("origin rpy", yaw),
+        ] {
+            self.finite(joint, field, value)?;
+        }
+        Ok(Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        ))
+    }
+
+    fn axis(&self, joint: &urdf_rs::Joint) -> Result<Unit<Vector3<f64>>, KinematicsError> {
+        let axis = Vector3::from(*joint.axis.xyz);
+        for value in axis.iter() {
+            self.finite(joint, "axis xyz", *value)?;
+        }
+        Unit::try_new(axis, 1e-12).ok_or_else(|| KinematicsError::InvalidValue {
+            context: self.joint_context(joint),
+            field: "axis xyz".into(),
+            value: axis.norm(),
+            expected: "a non-zero axis",
+        })
+    }
+
+    fn limits(&self, joint: &urdf_rs::Joint) -> Result<(f64, f64, f64), KinematicsError> {
+        let limit = &joint.limit;
+        let velocity = self.not_nan(joint, "limit velocity", limit.velocity)?;
+        // URDF says a velocity limit of 0 cannot mean a blocked joint on a moving chain: it is
+        // the value urdf-rs reports for an omitted <limit>, so it means "not limited".
+        let max_velocity = if velocity > 0.0 {
+            velocity
+        } else {
+            f64::INFINITY
+        };
+        let lower = self.not_nan(joint, "limit lower", limit.lower)?;
+        let upper = self.not_nan(joint, "limit upper", limit.upper)?;
+        let unlimited = joint.joint_type == urdf_rs::JointType::Continuous || lower >= upper;
+        if unlimited {
+            Ok((f64::NEG_INFINITY, f64::INFINITY, max_velocity))
+        } else {
+            Ok((lower, upper, max_velocity))
+        }
+    }
+
+    fn finite(
+        &self,
+        joint: &urdf_rs::Joint,
+        field: &str,
+        value: f64,
+    ) -> Result<f64, KinematicsError> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            Err(KinematicsError::InvalidValue {
+                context: self.joint_context(joint),
+                field: field.into(),
+                value,
+                expected: "a finite number",
+            })
+        }
+    }
+
+    fn not_nan(
+        &self,
+        joint: &urdf_rs::Joint,
+        field: &str,
+        value: f64,
+    ) -> Result<f64, KinematicsError> {
+        if value.is_nan() {
+            Err(KinematicsError::InvalidValue {
+                context: self.joint_context(joint),
+                field: field.into(),
+                value,
+                expected: "a number",
+            })
+        } else {
+            Ok(value)
+        }
+    }
+
+    fn joint_context(&self, joint: &urdf_rs::Joint) -> String {
+        format!("{}: joint `{}`", self.path.display(), joint.name)
+    }
+
+    fn malformed(&self, message: String) -> KinematicsError {
+        KinematicsError::MalformedTree {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    fn unsupported(
+        &self,
+        joint: &urdf_rs::Joint,
+        kind: &str,
+        base: &str,
+        tip: &str,
+    ) -> KinematicsError {
+        KinematicsError::UnsupportedJoint {
+            path: self.path.clone(),
+            joint: joint.name.clone(),
+            kind: kind.to_string(),
+            base: base.to_string(),
+            tip: tip.to_string(),
+        }
+    }
+}
