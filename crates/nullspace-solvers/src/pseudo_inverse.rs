@@ -1,0 +1,247 @@
+//! The paper's closed form (eq. 7) with input weights and singularity-robust damping.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::dense::{
+    cholesky_in_place, cholesky_solve_in_place, min_eigenvalue_in_place, min_eigenvalue_lower_bound,
+};
+use crate::{RedundancySolver, SolveReport, SolveStatus, SolverError, VelocityProblem};
+
+/// Damping near singularities: `lambda^2 = lambda_max^2 (1 - sigma^2 / epsilon^2)` while the
+/// smallest singular value `sigma` of `J M^-1/2` is below `epsilon`, zero above
+/// (the singular-region damping of Nakamura and Chiaverini). Smooth at `sigma = epsilon`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Damping {
+    /// Singular value below which damping starts (task units per unit weighted input).
+    pub epsilon: f64,
+    /// Damping `lambda` reached at an exact singularity.
+    pub lambda_max: f64,
+}
+
+impl Default for Damping {
+    fn default() -> Self {
+        Damping {
+            epsilon: 0.05,
+            lambda_max: 0.05,
+        }
+    }
+}
+
+impl Damping {
+    /// `lambda^2` for the smallest eigenvalue `sigma^2` of `J M^-1 J^T`.
+    pub fn lambda_squared(&self, sigma_squared: f64) -> f64 {
+        let eps2 = self.epsilon * self.epsilon;
+        if sigma_squared >= eps2 {
+            0.0
+        } else {
+            self.lambda_max * self.lambda_max * (1.0 - sigma_squared.max(0.0) / eps2)
+        }
+    }
+}
+
+/// The weighted closed form, eq. 7 of the paper with `M = diag(weights)`:
+///
+/// ```text
+/// v = M^-1 J^T (J M^-1 J^T)^-1 b + (I - M^-1 J^T (J M^-1 J^T)^-1 J) v0
+///   = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0)        (lambda = 0 away from singularities)
+/// ```
+///
+/// the unique minimiser of `1/2 (v - v0)^T M (v - v0)` subject to `J v = b`. `J M^-1 J^T` is
+/// factored by Cholesky; near singularities [`Damping`] keeps the answer finite and bounded.
+/// It never clamps: the [`SolveReport`] says which bounds and rows the answer breaks.
+///
+/// Buffers are sized on the first solve of a shape; later solves of that shape allocate nothing.
+///
+/// ```
+/// use nullspace_solvers::{PseudoInverse, RedundancySolver, VelocityProblem};
+/// use nalgebra::DVector;
+/// let mut problem = VelocityProblem::new(1, 2);
+/// problem.jacobian.copy_from_slice(&[1.0, 1.0]);
+/// problem.task_velocity[0] = 2.0;
+/// let mut v = DVector::zeros(2);
+/// PseudoInverse::default().solve(&problem, &mut v).unwrap();
+/// assert!((v[0] - 1.0).abs() < 1e-12 && (v[1] - 1.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct PseudoInverse {
+    damping: Damping,
+    weighted_transpose: DMatrix<f64>,
+    gram: DMatrix<f64>,
+    factor: DMatrix<f64>,
+    task_rhs: DVector<f64>,
+    residual: DVector<f64>,
+    row_values: DVector<f64>,
+    violated: Vec<usize>,
+}
+
+impl PseudoInverse {
+    /// A solver with the given damping.
+    pub fn with_damping(damping: Damping) -> Self {
+        PseudoInverse {
+            damping,
+            ..Default::default()
+        }
+    }
+
+    /// The damping in use.
+    pub fn damping(&self) -> Damping {
+        self.damping
+    }
+
+    /// Indices of the inputs whose bounds the last answer broke.
+    pub fn violated_bounds(&self) -> &[usize] {
+        &self.violated
+    }
+
+    fn resize(&mut self, m: usize, n: usize, p: usize) {
+        if self.gram.shape() != (m, m) || self.weighted_transpose.shape() != (n, m) {
+            self.weighted_transpose = DMatrix::zeros(n, m);
+            self.gram = DMatrix::zeros(m, m);
+            self.factor = DMatrix::zeros(m, m);
+            self.task_rhs = DVector::zeros(m);
+            self.residual = DVector::zeros(m);
+            self.violated = Vec::with_capacity(n);
+        }
+        if self.row_values.len() != p {
+            self.row_values = DVector::zeros(p);
+        }
+    }
+
+    /// Factors `J M^-1 J^T + lambda^2 I` into `self.factor`; returns `(lambda^2, sigma^2 estimate)`.
+    fn factor_gram(&mut self) -> (f64, f64) {
+        self.factor.copy_from(&self.gram);
+        let trace = self.gram.trace();
+        let eps2 = self.damping.epsilon * self.damping.epsilon;
+        if cholesky_in_place(&mut self.factor) {
+            let bound = min_eigenvalue_lower_bound(&self.factor, trace);
+            if bound >= eps2 {
+                return (0.0, bound);
+            }
+        }
+        // Near (or at) a singularity: the exact smallest eigenvalue sets the damping.
+        self.factor.copy_from(&self.gram);
+        let sigma2 = min_eigenvalue_in_place(&mut self.factor).max(0.0);
+        let mut lambda2 = self.damping.lambda_squared(sigma2);
+        loop {
+            self.factor.copy_from(&self.gram);
+            for i in 0..self.factor.nrows() {
+                self.factor[(i, i)] += lambda2;
+            }
+            if cholesky_in_place(&mut self.factor) {
+                return (lambda2, sigma2);
+            }
+            // Rounding left the matrix indefinite: add the least damping that makes it definite.
+            lambda2 = (lambda2 * 10.0).max(f64::EPSILON * (1.0 + trace));
+        }
+    }
+}
+
+impl RedundancySolver for PseudoInverse {
+    fn name(&self) -> &'static str {
+        "pseudo-inverse"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
+        problem.validate()?;
+        let (m, n) = problem.jacobian.shape();
+        if v.len() != n {
+            return Err(SolverError::DimensionMismatch {
+                what: "output v",
+                expected: n.to_string(),
+                found: v.len().to_string(),
+            });
+        }
+        self.resize(m, n, problem.constraint_bound.len());
+        let jacobian = &problem.jacobian;
+
+        // M^-1 J^T, then the Gram matrix J M^-1 J^T.
+        for (j, &weight) in problem.weights.iter().enumerate() {
+            for i in 0..m {
+                self.weighted_transpose[(j, i)] = jacobian[(i, j)] / weight;
+            }
+        }
+        self.gram.gemm(1.0, jacobian, &self.weighted_transpose, 0.0);
+        let (damping, min_eigenvalue) = if m == 0 {
+            (0.0, f64::INFINITY)
+        } else {
+            self.factor_gram()
+        };
+
+        // v = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0)
+        self.task_rhs.copy_from(&problem.task_velocity);
+        self.task_rhs.gemv(-1.0, jacobian, &problem.preferred, 1.0);
+        cholesky_solve_in_place(&self.factor, &mut self.task_rhs);
+        v.copy_from(&problem.preferred);
+        v.gemv(1.0, &self.weighted_transpose, &self.task_rhs, 1.0);
+
+        self.residual.copy_from(&problem.task_velocity);
+        self.residual.gemv(1.0, jacobian, v, -1.0);
+        let (bound_violations, worst_bound_violation) =
+            bound_violations(problem, v, &mut self.violated);
+        let (row_violations, worst_row_violation) =
+            row_violations(problem, v, &mut self.row_values);
+        Ok(SolveReport {
+            status: if damping > 0.0 {
+                SolveStatus::Damped
+            } else {
+                SolveStatus::Solved
+            },
+            iterations: 0,
+            closed_form: true,
+            damping,
+            min_eigenvalue,
+            residual_norm: self.residual.norm(),
+            slack_norm: 0.0,
+            bound_violations,
+            worst_bound_violation,
+            row_violations,
+            worst_row_violation,
+        })
+    }
+}
+
+/// Counts inputs outside their bounds (writing their indices) and the worst excess.
+pub fn bound_violations(
+    problem: &VelocityProblem,
+    v: &DVector<f64>,
+    violated: &mut Vec<usize>,
+) -> (usize, f64) {
+    violated.clear();
+    let mut worst = 0.0f64;
+    for (i, ((&vi, &lo), &hi)) in v
+        .iter()
+        .zip(problem.lower.iter())
+        .zip(problem.upper.iter())
+        .enumerate()
+    {
+        let excess = (lo - vi).max(vi - hi);
+        if excess > 0.0 {
+            violated.push(i);
+            worst = worst.max(excess);
+        }
+    }
+    (violated.len(), worst)
+}
+
+/// Counts broken rows of `G v <= h` and the worst excess; `values` receives `G v - h`.
+pub fn row_violations(
+    problem: &VelocityProblem,
+    v: &DVector<f64>,
+    values: &mut DVector<f64>,
+) -> (usize, f64) {
+    if problem.constraint_bound.is_empty() {
+        return (0, 0.0);
+    }
+    values.copy_from(&problem.constraint_bound);
+    values.gemv(1.0, &problem.constraint_matrix, v, -1.0);
+    values
+        .iter()
+        .filter(|&&x| x > 0.0)
+        .fold((0, 0.0), |(count, worst), &x| {
+            (count + 1, f64::max(worst, x))
+        })
+}
