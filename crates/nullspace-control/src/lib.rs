@@ -1,1 +1,29 @@
+//! Tracking control for nullspace: the paper's discrete law (eq. 4-7), trajectories, plants,
+//! closed-loop simulation, logs and metrics.
+//!
+//! * [`Task`] — position or pose task with diagonal gains `W`; computes `b` of eq. 5.
+//! * [`TrackingController`] — one control step: kinematics, law, objectives, bounds, solver.
+//! * [`Trajectory`] — [`ExpressionTrajectory`] (per-axis expressions of `t`) and
+//!   [`WaypointTrajectory`].
+//! * [`Plant`] — `design` (the paper's model, eq. 3), `euler`, `exact` (zero-order hold).
+//! * [`Simulation`] — runs them together into a [`SimulationLog`]; [`Metrics`] summarise it.
 
+mod controller;
+mod error;
+mod expression;
+mod log;
+mod metrics;
+mod plant;
+mod simulation;
+mod task;
+mod trajectory;
+
+pub use controller::{StepOutcome, TrackingController};
+pub use error::ControlError;
+pub use expression::{TimeExpression, evaluate_constant};
+pub use log::SimulationLog;
+pub use metrics::{Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Timing};
+pub use plant::{Actuator, Plant, PlantKind};
+pub use simulation::Simulation;
+pub use task::{Task, TaskKind};
+pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};

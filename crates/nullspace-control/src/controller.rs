@@ -1,0 +1,254 @@
+//! The tracking controller: one control step is the data path of DESIGN.md section 3.
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
+use nullspace_kinematics::{KinematicModel, KinematicsData};
+use nullspace_objectives::{Objective, ObjectiveContext};
+use nullspace_solvers::{RedundancySolver, SolveReport, VelocityProblem, manipulability};
+
+use crate::{ControlError, Task};
+
+/// What one step produced, besides the command itself ([`TrackingController::command`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutcome {
+    /// The solver's report.
+    pub report: SolveReport,
+    /// Task error `e(k) = h_d(k) - h(k)` (orientation rows zero for position tasks).
+    pub error: Vector6<f64>,
+    /// Manipulability `sqrt(det(J J^T))` of the task rows at `q(k)`.
+    pub manipulability: f64,
+}
+
+/// An objective with its weight `H_i` in `v0 = sum_i H_i objective_i`.
+struct WeightedObjective {
+    weight: f64,
+    objective: Box<dyn Objective>,
+}
+
+/// The paper's controller, generalised: task law (eq. 4-5), objectives in the null space, a
+/// pluggable solver (eq. 7 or a QP), velocity and position-limit bounds.
+///
+/// Everything a step needs is allocated in [`TrackingController::new`]; [`step`](Self::step)
+/// allocates nothing (given allocation-free objectives and solver).
+///
+/// ```
+/// use std::sync::Arc;
+/// use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+/// use nullspace_control::{Task, TaskKind, TrackingController};
+/// use nullspace_kinematics::AkashaModel;
+/// use nullspace_solvers::PseudoInverse;
+///
+/// let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+/// let mut controller = TrackingController::new(
+///     Arc::new(AkashaModel::default()), task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+/// let target = Isometry3::from_parts(Translation3::new(0.7, 0.1, 0.4), UnitQuaternion::identity());
+/// let q = [0.0, 0.0, 0.0, 0.0, 0.5, -0.5];
+/// let outcome = controller.step(&q, None, &target, &target).unwrap();
+/// assert_eq!(controller.command().len(), 5);
+/// assert!(outcome.error.norm() > 0.0);
+/// ```
+pub struct TrackingController {
+    model: Arc<dyn KinematicModel>,
+    task: Task,
+    period: f64,
+    position_limit_gain: f64,
+    solver: Box<dyn RedundancySolver>,
+    objectives: Vec<WeightedObjective>,
+    data: KinematicsData,
+    problem: VelocityProblem,
+    objective_velocity: DVector<f64>,
+    command: DVector<f64>,
+    gram_scratch: DMatrix<f64>,
+}
+
+impl TrackingController {
+    /// A controller for `task` on `model` with period `period` (seconds) and `solver`.
+    pub fn new(
+        model: Arc<dyn KinematicModel>,
+        task: Task,
+        period: f64,
+        solver: Box<dyn RedundancySolver>,
+    ) -> Result<Self, ControlError> {
+        if !(period > 0.0 && period.is_finite()) {
+            return Err(ControlError::InvalidPeriod(period));
+        }
+        let (m, nv) = (task.rows(), model.nv());
+        Ok(TrackingController {
+            data: model.new_data(),
+            problem: VelocityProblem::new(m, nv),
+            objective_velocity: DVector::zeros(nv),
+            command: DVector::zeros(nv),
+            gram_scratch: DMatrix::zeros(m, m),
+            model,
+            task,
+            period,
+            position_limit_gain: 1.0,
+            solver,
+            objectives: Vec::new(),
+        })
+    }
+
+    /// Adds an objective with weight `H_i`.
+    pub fn add_objective(
+        &mut self,
+        weight: f64,
+        objective: Box<dyn Objective>,
+    ) -> Result<(), ControlError> {
+        if !weight.is_finite() {
+            return Err(ControlError::InvalidParameter {
+                field: "objective weight",
+                value: weight,
+                expected: "it must be finite",
+            });
+        }
+        self.objectives
+            .push(WeightedObjective { weight, objective });
+        Ok(())
+    }
+
+    /// Sets the input weights `M` of `1/2 (v - v0)^T M (v - v0)` (default ones).
+    pub fn set_input_weights(&mut self, weights: &[f64]) -> Result<(), ControlError> {
+        if weights.len() != self.model.nv() {
+            return Err(ControlError::InvalidParameter {
+                field: "input weights (count)",
+                value: weights.len() as f64,
+                expected: "one weight per input",
+            });
+        }
+        if let Some(&w) = weights.iter().find(|w| !(**w > 0.0 && w.is_finite())) {
+            return Err(ControlError::InvalidParameter {
+                field: "input weight",
+                value: w,
+                expected: "weights must be positive and finite",
+            });
+        }
+        self.problem.weights.copy_from_slice(weights);
+        Ok(())
+    }
+
+    /// Sets the gain `g` in (0, 1] that turns position limits into velocity bounds over one
+    /// period: `lo_i = max(-vmax_i, g (qmin_i - q_i) / T0)`, `hi_i` likewise.
+    pub fn set_position_limit_gain(&mut self, gain: f64) -> Result<(), ControlError> {
+        if !(gain > 0.0 && gain <= 1.0) {
+            return Err(ControlError::InvalidParameter {
+                field: "position limit gain g",
+                value: gain,
+                expected: "it must lie in (0, 1]",
+            });
+        }
+        self.position_limit_gain = gain;
+        Ok(())
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &Arc<dyn KinematicModel> {
+        &self.model
+    }
+
+    /// The task.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// The control period `T0`.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// The solver's name.
+    pub fn solver_name(&self) -> &'static str {
+        self.solver.name()
+    }
+
+    /// The command `v(k)` of the last step.
+    pub fn command(&self) -> &DVector<f64> {
+        &self.command
+    }
+
+    /// Kinematics at the last step's `q(k)`.
+    pub fn kinematics(&self) -> &KinematicsData {
+        &self.data
+    }
+
+    /// The velocity problem of the last step (with its bounds).
+    pub fn problem(&self) -> &VelocityProblem {
+        &self.problem
+    }
+
+    /// One control step at coordinates `q`; `measured` is the measured tool pose `h(k)`, or
+    /// `None` to use forward kinematics of `q`.
+    pub fn step(
+        &mut self,
+        q: &[f64],
+        measured: Option<&Isometry3<f64>>,
+        desired_now: &Isometry3<f64>,
+        desired_next: &Isometry3<f64>,
+    ) -> Result<StepOutcome, ControlError> {
+        let model = self.model.as_ref();
+        model.compute(q, &mut self.data)?;
+        let actual = *measured.unwrap_or(self.data.tool());
+        let rows = self.task.rows();
+
+        // b = (h_d(k+1) - W (h_d(k) - h(k)) - h(k)) / T0, and the task rows of J.
+        let b = self
+            .task
+            .task_velocity(&actual, desired_now, desired_next, self.period);
+        self.problem.task_velocity.copy_from(&b.rows(0, rows));
+        self.problem
+            .jacobian
+            .copy_from(&self.data.jacobian().rows(0, rows));
+
+        // v0 = sum_i H_i objective_i(q)
+        self.problem.preferred.fill(0.0);
+        let ctx = ObjectiveContext {
+            model,
+            q,
+            kinematics: &self.data,
+            period: self.period,
+        };
+        for entry in &mut self.objectives {
+            self.objective_velocity.fill(0.0);
+            entry
+                .objective
+                .preferred_velocity(&ctx, &mut self.objective_velocity)?;
+            self.problem
+                .preferred
+                .axpy(entry.weight, &self.objective_velocity, 1.0);
+        }
+
+        self.write_bounds(q);
+        let report = self.solver.solve(&self.problem, &mut self.command)?;
+        Ok(StepOutcome {
+            report,
+            error: self.task.error(desired_now, &actual),
+            manipulability: manipulability(&self.problem.jacobian, &mut self.gram_scratch),
+        })
+    }
+
+    /// Velocity bounds from input limits and from position limits over one period.
+    fn write_bounds(&mut self, q: &[f64]) {
+        let model = self.model.as_ref();
+        let limits = model.limits();
+        let kind = model.base_kind();
+        let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
+        let g_over_t = self.position_limit_gain / self.period;
+        for i in 0..model.nv() {
+            let vmax = limits.velocity[i];
+            let (mut lo, mut hi) = (-vmax, vmax);
+            if i >= nvb {
+                let c = nqb + i - nvb;
+                // A joint already outside its range gets a bound that pushes it back inside,
+                // never a crossed (infeasible) pair.
+                lo = lo
+                    .max(g_over_t * (limits.position_lower[c] - q[c]))
+                    .min(vmax);
+                hi = hi
+                    .min(g_over_t * (limits.position_upper[c] - q[c]))
+                    .max(-vmax);
+            }
+            self.problem.lower[i] = lo;
+            self.problem.upper[i] = hi;
+        }
+    }
+}

@@ -1,0 +1,87 @@
+//! Typed errors of control and simulation.
+
+use nullspace_kinematics::KinematicsError;
+use nullspace_objectives::ObjectiveError;
+use nullspace_solvers::SolverError;
+
+/// Why a controller, trajectory or simulation could not be built or stepped.
+#[derive(Debug, thiserror::Error)]
+pub enum ControlError {
+    /// Kinematics rejected a state (wrong size, NaN).
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+    /// The solver rejected the problem.
+    #[error("solver: {0}")]
+    Solver(#[from] SolverError),
+    /// An objective failed.
+    #[error(transparent)]
+    Objective(#[from] ObjectiveError),
+    /// The control period is not a positive finite number.
+    #[error("period T0 is {0}; it must be a positive, finite number of seconds")]
+    InvalidPeriod(f64),
+    /// A duration is negative, NaN or infinite.
+    #[error("duration is {0}; it must be a finite, non-negative number of seconds")]
+    InvalidDuration(f64),
+    /// A tracking gain is outside (0, 1).
+    #[error("task gain {index} is {value}; every gain w_i must satisfy 0 < w_i < 1")]
+    InvalidGain {
+        /// Which gain.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The number of gains matches neither 1 nor the task rows.
+    #[error("the {kind} task has {rows} rows but {found} gains were given (give 1 or {rows})")]
+    GainCount {
+        /// Task kind.
+        kind: &'static str,
+        /// Task rows.
+        rows: usize,
+        /// Gains given.
+        found: usize,
+    },
+    /// A trajectory expression could not be parsed or evaluated.
+    #[error("trajectory {axis}: {message}")]
+    Expression {
+        /// The axis (`x`, `roll`, ...) or field.
+        axis: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A trajectory produced NaN or infinity.
+    #[error("trajectory {axis} is {value} at t = {t} s; trajectories must stay finite")]
+    NonFiniteTarget {
+        /// The axis.
+        axis: &'static str,
+        /// Time of evaluation.
+        t: f64,
+        /// The value.
+        value: f64,
+    },
+    /// Waypoints are empty, unsorted or not finite.
+    #[error("waypoints: {0}")]
+    Waypoints(String),
+    /// A plant or a parameter was asked for by an unknown name.
+    #[error("unknown {what} `{name}` (known: {known})")]
+    UnknownName {
+        /// What kind of thing.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names that exist.
+        known: &'static str,
+    },
+    /// A numeric parameter is outside its range.
+    #[error("{field} is {value}; {expected}")]
+    InvalidParameter {
+        /// Field.
+        field: &'static str,
+        /// Value.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
+    },
+    /// A pose task was given a trajectory without orientation.
+    #[error("a pose task needs a trajectory with orientation (roll, pitch, yaw)")]
+    MissingOrientation,
+}

@@ -1,0 +1,160 @@
+//! Per-step logs of a simulation and their CSV form (DESIGN.md section 6).
+
+use std::io::{self, Write};
+
+use nalgebra::{DVector, Isometry3};
+use nullspace_kinematics::KinematicModel;
+
+use crate::{StepOutcome, TaskKind};
+
+/// Everything recorded at each step of a run, in flat preallocated columns.
+#[derive(Debug, Clone)]
+pub struct SimulationLog {
+    /// Coordinate names (columns `q.<name>`).
+    pub coordinate_names: Vec<String>,
+    /// Input names (columns `v.<name>`).
+    pub input_names: Vec<String>,
+    /// Task kind (pose tasks add orientation error columns).
+    pub task: TaskKind,
+    /// Control period.
+    pub period: f64,
+    /// Time of each row.
+    pub time: Vec<f64>,
+    /// Coordinates, row-major (`rows x nq`).
+    pub q: Vec<f64>,
+    /// Commands, row-major (`rows x nv`).
+    pub v: Vec<f64>,
+    /// Tool position `h(k)` as the controller saw it.
+    pub h: Vec<[f64; 3]>,
+    /// Desired position `h_d(k)`.
+    pub hd: Vec<[f64; 3]>,
+    /// Task error: position, then orientation (rotation vector of `R_d R^T`).
+    pub error: Vec<[f64; 6]>,
+    /// Manipulability of the task rows.
+    pub manipulability: Vec<f64>,
+    /// Wall time of the control step (kinematics, law, objectives, solver) in microseconds.
+    pub solve_us: Vec<f64>,
+    /// Whether the closed form answered.
+    pub closed_form: Vec<bool>,
+    /// Damping applied by the solver (0 away from singularities).
+    pub damping: Vec<f64>,
+}
+
+impl SimulationLog {
+    /// An empty log with room for `rows` rows.
+    pub fn new(model: &dyn KinematicModel, task: TaskKind, period: f64, rows: usize) -> Self {
+        SimulationLog {
+            coordinate_names: model.coordinate_names().to_vec(),
+            input_names: model.input_names().to_vec(),
+            task,
+            period,
+            time: Vec::with_capacity(rows),
+            q: Vec::with_capacity(rows * model.nq()),
+            v: Vec::with_capacity(rows * model.nv()),
+            h: Vec::with_capacity(rows),
+            hd: Vec::with_capacity(rows),
+            error: Vec::with_capacity(rows),
+            manipulability: Vec::with_capacity(rows),
+            solve_us: Vec::with_capacity(rows),
+            closed_form: Vec::with_capacity(rows),
+            damping: Vec::with_capacity(rows),
+        }
+    }
+
+    /// Appends one row.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &DVector<f64>,
+        actual: &Isometry3<f64>,
+        desired: &Isometry3<f64>,
+        outcome: &StepOutcome,
+        solve_us: f64,
+    ) {
+        self.time.push(t);
+        self.q.extend_from_slice(q);
+        self.v.extend_from_slice(v.as_slice());
+        self.h.push(actual.translation.vector.into());
+        self.hd.push(desired.translation.vector.into());
+        self.error.push(outcome.error.into());
+        self.manipulability.push(outcome.manipulability);
+        self.solve_us.push(solve_us);
+        self.closed_form.push(outcome.report.closed_form);
+        self.damping.push(outcome.report.damping);
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.time.len()
+    }
+
+    /// Coordinates at row `k`.
+    pub fn q_row(&self, k: usize) -> &[f64] {
+        let n = self.coordinate_names.len();
+        &self.q[k * n..(k + 1) * n]
+    }
+
+    /// Command at row `k`.
+    pub fn v_row(&self, k: usize) -> &[f64] {
+        let n = self.input_names.len();
+        &self.v[k * n..(k + 1) * n]
+    }
+
+    /// Norm of the position error at row `k`.
+    pub fn position_error(&self, k: usize) -> f64 {
+        let e = &self.error[k];
+        (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+    }
+
+    /// Norm of the orientation error (radians) at row `k`.
+    pub fn orientation_error(&self, k: usize) -> f64 {
+        let e = &self.error[k];
+        (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt()
+    }
+
+    /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
+    /// for pose tasks), `manipulability`, `solve_us`; values in Rust's shortest round-trip form.
+    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+        let mut header = vec!["t".to_string()];
+        header.extend(self.coordinate_names.iter().map(|n| format!("q.{n}")));
+        header.extend(self.input_names.iter().map(|n| format!("v.{n}")));
+        for prefix in ["h", "hd", "e"] {
+            header.extend(["x", "y", "z"].iter().map(|a| format!("{prefix}.{a}")));
+        }
+        let pose = self.task == TaskKind::Pose;
+        if pose {
+            header.extend(["e.rx", "e.ry", "e.rz"].iter().map(|s| s.to_string()));
+        }
+        header.push("manipulability".into());
+        header.push("solve_us".into());
+        writeln!(out, "{}", header.join(","))?;
+        let mut line = String::new();
+        for k in 0..self.rows() {
+            line.clear();
+            let mut put = |x: f64| {
+                use std::fmt::Write as _;
+                if !line.is_empty() {
+                    line.push(',');
+                }
+                let _ = write!(line, "{x}");
+            };
+            put(self.time[k]);
+            self.q_row(k).iter().for_each(|&x| put(x));
+            self.v_row(k).iter().for_each(|&x| put(x));
+            self.h[k]
+                .iter()
+                .chain(&self.hd[k])
+                .chain(&self.error[k][..3])
+                .for_each(|&x| put(x));
+            if pose {
+                self.error[k][3..].iter().for_each(|&x| put(x));
+            }
+            put(self.manipulability[k]);
+            put(self.solve_us[k]);
+            writeln!(out, "{line}")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,195 @@
+//! The figures of `summary.json` (DESIGN.md section 6), computed from a log.
+
+use std::collections::BTreeMap;
+
+use nullspace_kinematics::Limits;
+use serde::Serialize;
+
+use crate::{SimulationLog, TaskKind};
+
+/// Tolerance below which an excursion past a limit is rounding, not a violation.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
+/// Max, root-mean-square and final value of an error norm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ErrorStats {
+    /// Largest value over the run.
+    pub max: f64,
+    /// Root mean square over the run.
+    pub rms: f64,
+    /// Value at the last step.
+    pub r#final: f64,
+    /// Largest value from `settle_time` on.
+    pub max_after_settling: f64,
+    /// Time (s) by which the designed error decay `w^k` has fallen to 1e-3 (`k = ln 1e-3 / ln w_max`).
+    pub settle_time: f64,
+}
+
+/// Limit violations over a run: samples (step x coordinate or input) beyond a limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LimitStats {
+    /// Samples of a coordinate outside its position limits.
+    pub position_violations: usize,
+    /// Largest excursion beyond a position limit.
+    pub max_position_violation: f64,
+    /// Samples of an input beyond its velocity limit.
+    pub velocity_violations: usize,
+    /// Largest excess over a velocity limit.
+    pub max_velocity_violation: f64,
+    /// Position violations per coordinate (only those with any).
+    pub position_violations_by_coordinate: BTreeMap<String, usize>,
+    /// Velocity violations per input (only those with any).
+    pub velocity_violations_by_input: BTreeMap<String, usize>,
+}
+
+/// Minimum and mean of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MinMean {
+    /// Minimum.
+    pub min: f64,
+    /// Mean.
+    pub mean: f64,
+}
+
+/// Median, 99th percentile and maximum of step times.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Timing {
+    /// Median.
+    pub median: f64,
+    /// 99th percentile (nearest rank).
+    pub p99: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Minimum clearance between robot and obstacles (`null` without obstacles).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Clearance {
+    /// Smallest signed distance, metres.
+    pub min: Option<f64>,
+}
+
+/// The metrics of one run, serialised as the body of `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Norm of the position error `|h_d - h|` (metres).
+    pub tracking_error: ErrorStats,
+    /// Norm of the orientation error `|log(R_d R^T)|` (radians), pose tasks only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_error: Option<ErrorStats>,
+    /// Limit violations.
+    pub limits: LimitStats,
+    /// Manipulability of the task rows.
+    pub manipulability: MinMean,
+    /// Clearance to obstacles.
+    pub clearance: Clearance,
+    /// Control step wall time in microseconds.
+    pub solve_time_us: Timing,
+    /// Fraction of steps answered by the closed form.
+    pub closed_form_share: f64,
+    /// Steps on which the solver damped a near-singular task.
+    pub damped_steps: usize,
+}
+
+impl Metrics {
+    /// Computes the metrics of `log` against `limits`; `gains` are the task gains `w_i`.
+    pub fn from_log(log: &SimulationLog, limits: &Limits, max_gain: f64) -> Self {
+        let rows = log.rows();
+        let settle_steps = ((1e-3f64).ln() / max_gain.ln()).ceil().max(0.0) as usize;
+        let settle_time = settle_steps as f64 * log.period;
+        let position: Vec<f64> = (0..rows).map(|k| log.position_error(k)).collect();
+        let orientation = (log.task == TaskKind::Pose).then(|| {
+            (0..rows)
+                .map(|k| log.orientation_error(k))
+                .collect::<Vec<_>>()
+        });
+        Metrics {
+            tracking_error: error_stats(&position, settle_steps, settle_time),
+            orientation_error: orientation.map(|o| error_stats(&o, settle_steps, settle_time)),
+            limits: limit_stats(log, limits),
+            manipulability: min_mean(&log.manipulability),
+            clearance: Clearance { min: None },
+            solve_time_us: timing(&log.solve_us),
+            closed_form_share: share(&log.closed_form),
+            damped_steps: log.damping.iter().filter(|&&d| d > 0.0).count(),
+        }
+    }
+}
+
+fn error_stats(values: &[f64], settle_steps: usize, settle_time: f64) -> ErrorStats {
+    let n = values.len().max(1) as f64;
+    ErrorStats {
+        max: values.iter().copied().fold(0.0, f64::max),
+        rms: (values.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
+        r#final: values.last().copied().unwrap_or(0.0),
+        max_after_settling: values
+            .iter()
+            .skip(settle_steps)
+            .copied()
+            .fold(0.0, f64::max),
+        settle_time,
+    }
+}
+
+fn limit_stats(log: &SimulationLog, limits: &Limits) -> LimitStats {
+    let mut stats = LimitStats {
+        position_violations: 0,
+        max_position_violation: 0.0,
+        velocity_violations: 0,
+        max_velocity_violation: 0.0,
+        position_violations_by_coordinate: BTreeMap::new(),
+        velocity_violations_by_input: BTreeMap::new(),
+    };
+    for k in 0..log.rows() {
+        for (i, &qi) in log.q_row(k).iter().enumerate() {
+            let excess = (limits.position_lower[i] - qi).max(qi - limits.position_upper[i]);
+            if excess > LIMIT_TOLERANCE {
+                stats.position_violations += 1;
+                stats.max_position_violation = stats.max_position_violation.max(excess);
+                *stats
+                    .position_violations_by_coordinate
+                    .entry(log.coordinate_names[i].clone())
+                    .or_default() += 1;
+            }
+        }
+        for (i, &vi) in log.v_row(k).iter().enumerate() {
+            let excess = vi.abs() - limits.velocity[i];
+            if excess > LIMIT_TOLERANCE {
+                stats.velocity_violations += 1;
+                stats.max_velocity_violation = stats.max_velocity_violation.max(excess);
+                *stats
+                    .velocity_violations_by_input
+                    .entry(log.input_names[i].clone())
+                    .or_default() += 1;
+            }
+        }
+    }
+    stats
+}
+
+fn min_mean(values: &[f64]) -> MinMean {
+    MinMean {
+        min: values.iter().copied().fold(f64::INFINITY, f64::min),
+        mean: values.iter().sum::<f64>() / values.len().max(1) as f64,
+    }
+}
+
+fn timing(values: &[f64]) -> Timing {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let rank = |p: f64| {
+        sorted
+            .get(((p * sorted.len() as f64).ceil() as usize).saturating_sub(1))
+            .copied()
+            .unwrap_or(0.0)
+    };
+    Timing {
+        median: rank(0.5),
+        p99: rank(0.99),
+        max: sorted.last().copied().unwrap_or(0.0),
+    }
+}
+
+fn share(flags: &[bool]) -> f64 {
+    flags.iter().filter(|&&f| f).count() as f64 / flags.len().max(1) as f64
+}

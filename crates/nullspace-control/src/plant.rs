@@ -1,0 +1,165 @@
+//! Plants: how the robot's state advances under a command held for one period.
+
+use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nullspace_kinematics::{KinematicModel, KinematicsData};
+
+use crate::ControlError;
+
+/// The plant models of DESIGN.md section 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlantKind {
+    /// The paper's design model: the output advances by eq. 3, `h(k+1) = h(k) + T0 J(q(k)) v(k)`
+    /// (orientation by `exp(T0 J_w v)`), and that output is what the controller measures;
+    /// coordinates advance by Euler. Under it `e(k+1) = W e(k)` holds to rounding.
+    Design,
+    /// Coordinates advance by one Euler step `q + T0 S(q) v`; the output is FK of `q`.
+    Euler,
+    /// Continuous motion under a zero-order hold: exact unicycle/omni arcs for the base,
+    /// straight lines for the joints; the output is FK of `q`. The honest simulation.
+    Exact,
+}
+
+impl PlantKind {
+    /// Every plant name, for messages.
+    pub const NAMES: &'static str = "design, euler, exact";
+
+    /// Parses `design`, `euler` or `exact`.
+    pub fn from_name(name: &str) -> Result<Self, ControlError> {
+        match name {
+            "design" => Ok(PlantKind::Design),
+            "euler" => Ok(PlantKind::Euler),
+            "exact" => Ok(PlantKind::Exact),
+            _ => Err(ControlError::UnknownName {
+                what: "plant",
+                name: name.into(),
+                known: Self::NAMES,
+            }),
+        }
+    }
+
+    /// The plant's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Design => "design",
+            PlantKind::Euler => "euler",
+            PlantKind::Exact => "exact",
+        }
+    }
+}
+
+/// Optional actuator model between the command and the plant: saturation at the velocity
+/// limits, then a first-order lag with time constant `tau` (seconds).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Actuator {
+    /// Clip each input to its velocity limit before it reaches the plant.
+    pub saturate: bool,
+    /// First-order lag time constant; `None` or 0 for ideal velocity tracking.
+    pub time_constant: Option<f64>,
+}
+
+/// A simulated robot: its coordinates and, for the design plant, its modelled output.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    kind: PlantKind,
+    actuator: Actuator,
+    q: DVector<f64>,
+    next: DVector<f64>,
+    applied: DVector<f64>,
+    output: Isometry3<f64>,
+}
+
+impl Plant {
+    /// A plant of `kind` starting at `q0`.
+    pub fn new(
+        kind: PlantKind,
+        model: &dyn KinematicModel,
+        q0: &[f64],
+        actuator: Actuator,
+    ) -> Result<Self, ControlError> {
+        if let Some(tau) = actuator.time_constant {
+            if !(tau >= 0.0 && tau.is_finite()) {
+                return Err(ControlError::InvalidParameter {
+                    field: "actuator time constant",
+                    value: tau,
+                    expected: "it must be a finite, non-negative number of seconds",
+                });
+            }
+        }
+        let mut data = model.new_data();
+        model.compute(q0, &mut data)?;
+        Ok(Plant {
+            kind,
+            actuator,
+            q: DVector::from_column_slice(q0),
+            next: DVector::zeros(q0.len()),
+            applied: DVector::zeros(model.nv()),
+            output: *data.tool(),
+        })
+    }
+
+    /// The plant kind.
+    pub fn kind(&self) -> PlantKind {
+        self.kind
+    }
+
+    /// Current coordinates `q(k)`.
+    pub fn state(&self) -> &[f64] {
+        self.q.as_slice()
+    }
+
+    /// The output the controller must use as `h(k)`: the design model's own output for the
+    /// design plant, `None` (forward kinematics of `q`) otherwise.
+    pub fn measured_output(&self) -> Option<&Isometry3<f64>> {
+        (self.kind == PlantKind::Design).then_some(&self.output)
+    }
+
+    /// The velocity the actuators delivered during the last period.
+    pub fn applied(&self) -> &DVector<f64> {
+        &self.applied
+    }
+
+    /// Advances one period `dt` under command `v`; `kinematics` must hold FK and the Jacobian at
+    /// the current `q` (the controller computed them this step).
+    pub fn advance(
+        &mut self,
+        model: &dyn KinematicModel,
+        kinematics: &KinematicsData,
+        v: &DVector<f64>,
+        dt: f64,
+    ) -> Result<(), ControlError> {
+        self.actuate(model, v, dt);
+        let q = self.q.as_slice();
+        let applied = self.applied.as_slice();
+        match self.kind {
+            PlantKind::Design => {
+                let twist = kinematics.jacobian() * &self.applied;
+                let linear = Vector3::new(twist[0], twist[1], twist[2]) * dt;
+                let angular = Vector3::new(twist[3], twist[4], twist[5]) * dt;
+                self.output = Isometry3::from_parts(
+                    Translation3::from(self.output.translation.vector + linear),
+                    UnitQuaternion::from_scaled_axis(angular) * self.output.rotation,
+                );
+                model.integrate_euler(q, applied, dt, self.next.as_mut_slice())?;
+            }
+            PlantKind::Euler => model.integrate_euler(q, applied, dt, self.next.as_mut_slice())?,
+            PlantKind::Exact => model.integrate(q, applied, dt, self.next.as_mut_slice())?,
+        }
+        std::mem::swap(&mut self.q, &mut self.next);
+        Ok(())
+    }
+
+    fn actuate(&mut self, model: &dyn KinematicModel, v: &DVector<f64>, dt: f64) {
+        let limits = &model.limits().velocity;
+        let alpha = match self.actuator.time_constant {
+            Some(tau) if tau > 0.0 => 1.0 - (-dt / tau).exp(),
+            _ => 1.0,
+        };
+        for i in 0..v.len() {
+            let mut target = v[i];
+            if self.actuator.saturate {
+                target = target.clamp(-limits[i], limits[i]);
+            }
+            self.applied[i] += alpha * (target - self.applied[i]);
+        }
+    }
+}

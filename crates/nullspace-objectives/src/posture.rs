@@ -1,0 +1,184 @@
+//! The paper's posture objective `v0 = H (q_d - q)` on chosen coordinates.
+
+use nalgebra::DVector;
+use nullspace_kinematics::KinematicModel;
+
+use crate::{Objective, ObjectiveContext, ObjectiveError};
+
+/// One coordinate's goal and gain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PostureTarget {
+    /// Coordinate name (`q2`, or a base coordinate `x`, `y`, `psi`).
+    pub coordinate: String,
+    /// Desired value `q_d`.
+    pub target: f64,
+    /// Gain `H_i` (1/s).
+    pub gain: f64,
+}
+
+/// Pulls chosen coordinates towards desired values: the paper's `H (q_d - q)`.
+///
+/// Arm coordinates map one to one onto their joint-rate inputs. Base coordinates are zero unless
+/// named; a base pose error is mapped into the base inputs by `S(q)^T`, the natural request a
+/// unicycle can follow (forward speed along the heading, turn rate for `psi`).
+///
+/// ```
+/// use nullspace_kinematics::{AkashaModel, KinematicModel};
+/// use nullspace_objectives::{Objective, ObjectiveContext, Posture};
+/// use nalgebra::DVector;
+/// let model = AkashaModel::default();
+/// let mut posture = Posture::new(&model, &[("q2", 1.22, 1.0)]).unwrap();
+/// let q = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+/// let mut data = model.new_data();
+/// model.compute(&q, &mut data).unwrap();
+/// let ctx = ObjectiveContext { model: &model, q: &q, kinematics: &data, period: 0.1 };
+/// let mut v0 = DVector::zeros(5);
+/// posture.preferred_velocity(&ctx, &mut v0).unwrap();
+/// assert!((v0[3] - 0.22).abs() < 1e-12); // inputs u, w, q1, q2, q3
+/// ```
+#[derive(Debug, Clone)]
+pub struct Posture {
+    targets: Vec<(usize, f64, f64)>,
+    error: Vec<f64>,
+    angle_coordinate: Option<usize>,
+}
+
+impl Posture {
+    /// A posture objective for `(coordinate, target, gain)` triples on `model`.
+    pub fn new(
+        model: &dyn KinematicModel,
+        targets: &[(&str, f64, f64)],
+    ) -> Result<Self, ObjectiveError> {
+        let names = model.coordinate_names();
+        let mut resolved = Vec::with_capacity(targets.len());
+        for &(coordinate, target, gain) in targets {
+            let index = names.iter().position(|n| n == coordinate).ok_or_else(|| {
+                ObjectiveError::UnknownCoordinate {
+                    objective: "posture".into(),
+                    robot: model.name().into(),
+                    coordinate: coordinate.into(),
+                    known: names.join(", "),
+                }
+            })?;
+            for (field, value) in [("target", target), ("gain", gain)] {
+                if !value.is_finite() {
+                    return Err(ObjectiveError::NonFinite {
+                        objective: "posture".into(),
+                        field: format!("{field} of `{coordinate}`"),
+                        value,
+                    });
+                }
+            }
+            resolved.push((index, target, gain));
+        }
+        let base = model.base_kind();
+        Ok(Posture {
+            targets: resolved,
+            error: vec![0.0; model.nq()],
+            // psi, the heading, is an angle: its error is wrapped to (-pi, pi].
+            angle_coordinate: (base.coordinate_count() == 3).then_some(2),
+        })
+    }
+
+    /// Same as [`Posture::new`] from owned targets.
+    pub fn from_targets(
+        model: &dyn KinematicModel,
+        targets: &[PostureTarget],
+    ) -> Result<Self, ObjectiveError> {
+        let borrowed: Vec<(&str, f64, f64)> = targets
+            .iter()
+            .map(|t| (t.coordinate.as_str(), t.target, t.gain))
+            .collect();
+        Posture::new(model, &borrowed)
+    }
+}
+
+impl Objective for Posture {
+    fn name(&self) -> &str {
+        "posture"
+    }
+
+    fn preferred_velocity(
+        &mut self,
+        ctx: &ObjectiveContext<'_>,
+        out: &mut DVector<f64>,
+    ) -> Result<(), ObjectiveError> {
+        self.error.iter_mut().for_each(|e| *e = 0.0);
+        for &(index, target, gain) in &self.targets {
+            let mut difference = target - ctx.q[index];
+            if Some(index) == self.angle_coordinate {
+                difference = wrap_angle(difference);
+            }
+            self.error[index] = gain * difference;
+        }
+        ctx.model
+            .coordinates_to_inputs(ctx.q, &self.error, out.as_mut_slice())?;
+        Ok(())
+    }
+}
+
+fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
+    if wrapped > std::f64::consts::PI {
+        wrapped - std::f64::consts::TAU
+    } else {
+        wrapped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nullspace_kinematics::AkashaModel;
+    use proptest::prelude::*;
+
+    fn evaluate(posture: &mut Posture, model: &AkashaModel, q: &[f64]) -> DVector<f64> {
+        let mut data = model.new_data();
+        model.compute(q, &mut data).unwrap();
+        let ctx = ObjectiveContext {
+            model,
+            q,
+            kinematics: &data,
+            period: 0.1,
+        };
+        let mut out = DVector::zeros(model.nv());
+        posture.preferred_velocity(&ctx, &mut out).unwrap();
+        out
+    }
+
+    proptest! {
+        #[test]
+        fn paper_posture_is_h_times_error_on_arm_and_zero_on_base(q in prop::collection::vec(-3.0..3.0f64, 6), h in 0.1..5.0f64) {
+            let model = AkashaModel::default();
+            let mut posture = Posture::new(&model, &[("q1", 0.0, h), ("q2", 1.22, h), ("q3", -1.05, h)]).unwrap();
+            let v0 = evaluate(&mut posture, &model, &q);
+            prop_assert_eq!(v0[0], 0.0);
+            prop_assert_eq!(v0[1], 0.0);
+            prop_assert!((v0[2] - h * (0.0 - q[3])).abs() < 1e-12);
+            prop_assert!((v0[3] - h * (1.22 - q[4])).abs() < 1e-12);
+            prop_assert!((v0[4] - h * (-1.05 - q[5])).abs() < 1e-12);
+        }
+
+        #[test]
+        fn zero_at_goal(q in prop::collection::vec(-3.0..3.0f64, 6)) {
+            let model = AkashaModel::default();
+            let mut posture = Posture::new(&model, &[("x", q[0], 1.0), ("psi", q[2], 2.0), ("q3", q[5], 1.0)]).unwrap();
+            prop_assert!(evaluate(&mut posture, &model, &q).amax() < 1e-15);
+        }
+
+        #[test]
+        fn base_heading_error_turns_the_shorter_way(psi in -3.0..3.0f64, goal in -3.0..3.0f64) {
+            let model = AkashaModel::default();
+            let mut posture = Posture::new(&model, &[("psi", goal, 1.0)]).unwrap();
+            let v0 = evaluate(&mut posture, &model, &[0.0, 0.0, psi, 0.0, 0.0, 0.0]);
+            prop_assert!(v0[1].abs() <= std::f64::consts::PI + 1e-12);
+            prop_assert!(((psi + v0[1]) - goal).rem_euclid(std::f64::consts::TAU).min(((goal - psi - v0[1])).rem_euclid(std::f64::consts::TAU)) < 1e-9);
+        }
+    }
+
+    #[test]
+    fn unknown_coordinate_is_named() {
+        let err = Posture::new(&AkashaModel::default(), &[("q9", 0.0, 1.0)]).unwrap_err();
+        assert!(err.to_string().contains("no coordinate `q9`"), "{err}");
+    }
+}
