@@ -32,6 +32,12 @@ pub enum KinematicsError {
         /// What is wrong, with the field at fault.
         message: String,
     },
+    /// A bare URDF was given without the tip link that ends the chain.
+    #[error("{}: a bare URDF needs the tip link that ends the chain (--tip LINK, or tip_link in a scenario)", path.display())]
+    MissingTipLink {
+        /// The URDF file.
+        path: PathBuf,
+    },
     /// A link named by the user does not exist in the URDF.
     #[error("{}: link `{link}` ({role}) does not exist in the URDF", path.display())]
     UnknownLink {

@@ -40,9 +40,8 @@ pub fn load_robot(
         .extension()
         .is_some_and(|ext| ext.eq_ignore_ascii_case("urdf") || ext.eq_ignore_ascii_case("xml"));
     if is_urdf {
-        let tip = tip_link.ok_or_else(|| KinematicsError::Manifest {
+        let tip = tip_link.ok_or_else(|| KinematicsError::MissingTipLink {
             path: path.to_path_buf(),
-            message: "a bare URDF needs the tip link (--tip LINK)".into(),
         })?;
         Robot::from_urdf_file(path, base_link, tip)
     } else {

@@ -1,0 +1,165 @@
+//! `nullspace inspect` and `nullspace check`: what a robot is, and where its tool is.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::DMatrix;
+use nullspace_kinematics::{JointKind, KinematicModel, Robot, load_robot};
+use serde_json::json;
+
+use crate::CliError;
+use crate::scenario::{Scalar, scalar};
+
+/// Loads a robot from a manifest or a bare URDF.
+pub fn robot(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Robot, CliError> {
+    Ok(load_robot(path, base, tip)?)
+}
+
+/// Parses `--q "c1,c2,..."` (numbers or constant expressions); zeros when absent.
+pub fn parse_configuration(robot: &Robot, q: Option<&str>) -> Result<Vec<f64>, CliError> {
+    let Some(text) = q else {
+        return Ok(vec![0.0; robot.nq()]);
+    };
+    let values: Vec<&str> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    if values.len() != robot.nq() {
+        return Err(CliError::Option {
+            option: "--q",
+            message: format!(
+                "has {} values but robot `{}` has {} coordinates ({})",
+                values.len(),
+                robot.name(),
+                robot.nq(),
+                robot.coordinate_names().join(", ")
+            ),
+        });
+    }
+    values
+        .iter()
+        .zip(robot.coordinate_names())
+        .map(|(v, name)| scalar(Path::new("--q"), name, &Scalar::Expression(v.to_string())))
+        .collect()
+}
+
+/// `nullspace inspect ... --json`: the JSON object of DESIGN.md section 6.
+pub fn inspect_json(robot: &Robot, q: &[f64]) -> Result<serde_json::Value, CliError> {
+    let mut data = robot.new_data();
+    robot.compute(q, &mut data)?;
+    let tool = data.tool();
+    let rotation = tool.rotation.to_rotation_matrix();
+    let r = rotation.matrix();
+    let jacobian = data.jacobian();
+    let rows = 3;
+    let position_rows = DMatrix::from_fn(rows, robot.nv(), |i, j| jacobian[(i, j)]);
+    let mut scratch = DMatrix::zeros(rows, rows);
+    Ok(json!({
+        "robot": robot.name(),
+        "coordinates": robot.coordinate_names(),
+        "inputs": robot.input_names(),
+        "q": q,
+        "position": [tool.translation.x, tool.translation.y, tool.translation.z],
+        "rotation": (0..3).map(|i| (0..3).map(|j| r[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "jacobian": (0..6).map(|i| (0..robot.nv()).map(|j| jacobian[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        "manipulability": nullspace_solvers::manipulability(&position_rows, &mut scratch),
+    }))
+}
+
+/// `nullspace inspect` without `--json`: the same facts for a person.
+pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
+    let value = inspect_json(robot, q)?;
+    let mut out = String::new();
+    let _ = writeln!(out, "robot {}", robot.name());
+    for (name, qi) in robot.coordinate_names().iter().zip(q) {
+        let _ = writeln!(out, "  {name:>12} = {qi:.6}");
+    }
+    let p = &value["position"];
+    let _ = writeln!(
+        out,
+        "tool position  [{:.6}, {:.6}, {:.6}] m",
+        p[0].as_f64().unwrap_or(0.0),
+        p[1].as_f64().unwrap_or(0.0),
+        p[2].as_f64().unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        out,
+        "manipulability (position rows) {:.6}",
+        value["manipulability"].as_f64().unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        out,
+        "jacobian (rows vx vy vz wx wy wz; columns {})",
+        robot.input_names().join(" ")
+    );
+    if let Some(rows) = value["jacobian"].as_array() {
+        for row in rows {
+            let cells: Vec<String> = row
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|x| format!("{:>9.4}", x.as_f64().unwrap_or(0.0)))
+                .collect();
+            let _ = writeln!(out, "  {}", cells.join(" "));
+        }
+    }
+    Ok(out)
+}
+
+/// `nullspace check`: the chain, coordinates, inputs and limits.
+pub fn check_text(robot: &Robot) -> String {
+    let mut out = String::new();
+    let chain = robot.chain();
+    let _ = writeln!(out, "robot {}: OK", robot.name());
+    let _ = writeln!(
+        out,
+        "base   {} on link `{}`",
+        robot.base_kind(),
+        chain.base_link
+    );
+    let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
+    let _ = writeln!(out, "chain  {} moving joints", chain.joints.len());
+    for joint in &chain.joints {
+        let kind = match joint.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        let t = joint.origin.translation.vector;
+        let a = joint.axis;
+        let _ = writeln!(
+            out,
+            "  {:<14} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
+            joint.name, kind, t.x, t.y, t.z, a.x, a.y, a.z
+        );
+    }
+    let limits = robot.limits();
+    let _ = writeln!(out, "coordinates ({}):", robot.nq());
+    for (i, name) in robot.coordinate_names().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  {:<14} [{}, {}]",
+            name,
+            fmt_limit(limits.position_lower[i]),
+            fmt_limit(limits.position_upper[i])
+        );
+    }
+    let _ = writeln!(out, "inputs ({}):", robot.nv());
+    for (i, name) in robot.input_names().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  {:<14} |v| <= {}",
+            name,
+            fmt_limit(limits.velocity[i])
+        );
+    }
+    out
+}
+
+fn fmt_limit(x: f64) -> String {
+    if x.is_infinite() {
+        if x > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{x:.4}")
+    }
+}

@@ -1,0 +1,181 @@
+//! `nullspace run`: one scenario, one solver, one plant; `summary.json` and `trajectory.csv`.
+
+use std::path::{Path, PathBuf};
+
+use nullspace_control::{Metrics, PlantKind, SimulationLog};
+use nullspace_kinematics::KinematicModel;
+use serde::Serialize;
+
+use crate::scenario::Scenario;
+use crate::{CliError, output};
+
+/// Options of `nullspace run`.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Output folder (default `out/<scenario name>`).
+    pub out: Option<PathBuf>,
+    /// Solver override.
+    pub solver: Option<String>,
+    /// Plant override.
+    pub plant: Option<String>,
+    /// `--set KEY=VALUE` overrides.
+    pub sets: Vec<String>,
+}
+
+/// The body of `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Scenario file.
+    pub scenario_file: String,
+    /// Robot name.
+    pub robot: String,
+    /// Solver name.
+    pub solver: String,
+    /// Plant name.
+    pub plant: String,
+    /// Task kind.
+    pub task: String,
+    /// Control period.
+    #[serde(rename = "T0")]
+    pub period: f64,
+    /// Duration in seconds.
+    pub duration: f64,
+    /// Control periods simulated.
+    pub steps: usize,
+    /// Metrics.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+}
+
+/// The result of a run, before or after it is written.
+pub struct RunResult {
+    /// The summary.
+    pub summary: Summary,
+    /// The log.
+    pub log: SimulationLog,
+}
+
+/// Runs a scenario in memory.
+pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
+    let mut sets = options.sets.clone();
+    if let Some(solver) = &options.solver {
+        sets.push(format!("solver={solver:?}"));
+    }
+    if let Some(plant) = &options.plant {
+        PlantKind::from_name(plant).map_err(|e| CliError::Option {
+            option: "--plant",
+            message: e.to_string(),
+        })?;
+        sets.push(format!("plant={plant:?}"));
+    }
+    let scenario = Scenario::load(&options.scenario, &sets)?;
+    let simulation = scenario.simulation()?;
+    let steps = simulation.steps();
+    let solver = simulation.controller().solver_name().to_string();
+    let task = simulation.controller().task().clone();
+    let log = simulation
+        .run(|_, _| {})
+        .map_err(|source| CliError::Control {
+            path: scenario.path.clone(),
+            source,
+        })?;
+    let max_gain = task.gains().rows(0, task.rows()).max();
+    let metrics = Metrics::from_log(&log, scenario.robot.limits(), max_gain);
+    let summary = Summary {
+        scenario: scenario.name.clone(),
+        scenario_file: scenario.path.display().to_string(),
+        robot: scenario.robot.name().to_string(),
+        solver,
+        plant: scenario.plant.name().to_string(),
+        task: task.kind().name().to_string(),
+        period: scenario.spec.period,
+        duration: scenario.spec.duration,
+        steps,
+        metrics,
+    };
+    Ok(RunResult { summary, log })
+}
+
+/// Writes `summary.json` and `trajectory.csv` into `dir`, all or nothing.
+pub fn write(result: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    let mut json = serde_json::to_vec_pretty(&result.summary).expect("summary serialises");
+    json.push(b'\n');
+    let mut csv = Vec::new();
+    result
+        .log
+        .write_csv(&mut csv)
+        .expect("writing to memory cannot fail");
+    output::write_all(dir, &[("summary.json", json), ("trajectory.csv", csv)])
+}
+
+/// `nullspace run`: simulate, write, print the human summary.
+pub fn run(options: &RunOptions) -> Result<String, CliError> {
+    let result = simulate(options)?;
+    let dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&result.summary.scenario));
+    let written = write(&result, &dir)?;
+    let mut text = human_summary(&result.summary);
+    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    text.push_str(&format!("wrote {}\n", names.join(", ")));
+    Ok(text)
+}
+
+/// The short summary printed by `run`.
+pub fn human_summary(s: &Summary) -> String {
+    let m = &s.metrics;
+    let e = &m.tracking_error;
+    let l = &m.limits;
+    let by = |map: &std::collections::BTreeMap<String, usize>| {
+        if map.is_empty() {
+            String::new()
+        } else {
+            let parts: Vec<String> = map.iter().map(|(k, v)| format!("{k} {v}")).collect();
+            format!(" [{}]", parts.join(", "))
+        }
+    };
+    let mut out = format!(
+        "{} — robot {}, solver {}, plant {}, {} task, T0 = {} s, {} steps ({} s)\n",
+        s.scenario, s.robot, s.solver, s.plant, s.task, s.period, s.steps, s.duration
+    );
+    out += &format!(
+        "  tracking error   max {:.4} m   rms {:.4} m   final {:.6} m   max after {:.1} s {:.6} m\n",
+        e.max, e.rms, e.r#final, e.settle_time, e.max_after_settling
+    );
+    if let Some(o) = &m.orientation_error {
+        out += &format!(
+            "  orientation err  max {:.4} rad   rms {:.4} rad   final {:.6} rad   max after {:.1} s {:.6} rad\n",
+            o.max, o.rms, o.r#final, o.settle_time, o.max_after_settling
+        );
+    }
+    out += &format!(
+        "  position limits  {} violations, worst {:.4}{}\n",
+        l.position_violations,
+        l.max_position_violation,
+        by(&l.position_violations_by_coordinate)
+    );
+    out += &format!(
+        "  velocity limits  {} violations, worst {:.4}{}\n",
+        l.velocity_violations,
+        l.max_velocity_violation,
+        by(&l.velocity_violations_by_input)
+    );
+    out += &format!(
+        "  manipulability   min {:.5}   mean {:.5}\n",
+        m.manipulability.min, m.manipulability.mean
+    );
+    out += &format!(
+        "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us   closed form {:.0}% of steps, damped {}\n",
+        m.solve_time_us.median,
+        m.solve_time_us.p99,
+        m.solve_time_us.max,
+        100.0 * m.closed_form_share,
+        m.damped_steps
+    );
+    out
+}

@@ -1,0 +1,78 @@
+//! Errors of the command line: every one names the file and the field, link or joint at fault.
+
+use std::path::PathBuf;
+
+use nullspace_control::ControlError;
+use nullspace_kinematics::KinematicsError;
+
+/// Why a command failed.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The scenario is not valid TOML.
+    #[error("{}: invalid TOML: {message}", path.display())]
+    Toml {
+        /// The scenario file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// A scenario field is missing, of the wrong type, or out of range.
+    #[error("{}: field `{field}`: {message}", path.display())]
+    Field {
+        /// The scenario file.
+        path: PathBuf,
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--set KEY=VALUE` override is malformed or names no field.
+    #[error("--set {assignment}: {message}")]
+    Override {
+        /// The assignment as given.
+        assignment: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The robot could not be loaded.
+    #[error(transparent)]
+    Robot(#[from] KinematicsError),
+    /// The controller or simulation failed.
+    #[error("{}: {source}", path.display())]
+    Control {
+        /// The scenario file.
+        path: PathBuf,
+        /// The control error.
+        source: ControlError,
+    },
+    /// A command-line option is invalid.
+    #[error("{option}: {message}")]
+    Option {
+        /// The option.
+        option: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl CliError {
+    pub(crate) fn field(
+        path: &std::path::Path,
+        field: impl Into<String>,
+        message: impl std::fmt::Display,
+    ) -> Self {
+        CliError::Field {
+            path: path.to_path_buf(),
+            field: field.into(),
+            message: message.to_string(),
+        }
+    }
+}

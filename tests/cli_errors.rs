@@ -1,0 +1,360 @@
+//! Every kind of bad input gives a clear message naming the file and the field, link or joint,
+//! a non-zero exit, no panic, and no partial output.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const AKASHA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/akasha");
+
+struct Case {
+    dir: tempfile::TempDir,
+}
+
+impl Case {
+    /// A private copy of AKASHA and experiment 1, to be broken by each test.
+    fn new() -> Self {
+        let dir = tempfile::tempdir().unwrap();
+        for file in ["akasha.urdf", "robot.toml", "experiment1.toml"] {
+            fs::copy(Path::new(AKASHA).join(file), dir.path().join(file)).unwrap();
+        }
+        Case { dir }
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn edit(&self, name: &str, from: &str, to: &str) {
+        let text = fs::read_to_string(self.path(name)).unwrap();
+        assert!(text.contains(from), "{name} does not contain {from:?}");
+        fs::write(self.path(name), text.replacen(from, to, 1)).unwrap();
+    }
+
+    fn write(&self, name: &str, text: &str) {
+        fs::write(self.path(name), text).unwrap();
+    }
+
+    /// Runs `nullspace ARGS`, expects failure, returns stderr; checks nothing was written.
+    fn fails(&self, args: &[&str]) -> String {
+        let out = self.path("out");
+        let mut command = Command::new(env!("CARGO_BIN_EXE_nullspace"));
+        command.args(args).current_dir(self.dir.path());
+        if args[0] == "run" {
+            command.arg("--out").arg(&out);
+        }
+        let output = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert!(
+            !output.status.success(),
+            "nullspace {args:?} succeeded:\n{}",
+            String::from_utf8_lossy(&output.stdout)
+        );
+        assert!(
+            !stderr.contains("panicked"),
+            "nullspace {args:?} panicked:\n{stderr}"
+        );
+        assert!(stderr.starts_with("error: "), "unexpected stderr: {stderr}");
+        assert!(!out.exists(), "nullspace {args:?} left output behind");
+        stderr
+    }
+
+    fn run_fails(&self) -> String {
+        self.fails(&["run", "experiment1.toml"])
+    }
+}
+
+fn assert_mentions(stderr: &str, needles: &[&str]) {
+    for needle in needles {
+        assert!(stderr.contains(needle), "expected {needle:?} in:\n{stderr}");
+    }
+}
+
+#[test]
+fn missing_scenario_file() {
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&["run", "nope.toml"]),
+        &["nope.toml", "No such file"],
+    );
+}
+
+#[test]
+fn missing_robot_files() {
+    let case = Case::new();
+    fs::remove_file(case.path("akasha.urdf")).unwrap();
+    assert_mentions(&case.run_fails(), &["akasha.urdf", "No such file"]);
+    assert_mentions(
+        &case.fails(&["check", "missing.toml"]),
+        &["missing.toml", "No such file"],
+    );
+}
+
+#[test]
+fn malformed_toml() {
+    let case = Case::new();
+    case.edit("experiment1.toml", "duration = 30.0", "duration = = 30");
+    assert_mentions(
+        &case.run_fails(),
+        &["experiment1.toml", "invalid TOML", "line"],
+    );
+    case.write("robot.toml", "name = \"akasha\"\nurdf = [");
+    assert_mentions(
+        &case.fails(&["check", "robot.toml"]),
+        &["robot.toml", "invalid robot manifest"],
+    );
+}
+
+#[test]
+fn malformed_xml() {
+    let case = Case::new();
+    case.edit("akasha.urdf", "</robot>", "</robt>");
+    assert_mentions(&case.run_fails(), &["akasha.urdf", "cannot parse URDF"]);
+    assert_mentions(
+        &case.fails(&["check", "robot.toml"]),
+        &["akasha.urdf", "cannot parse URDF"],
+    );
+}
+
+#[test]
+fn unknown_link() {
+    let case = Case::new();
+    case.edit(
+        "robot.toml",
+        "tip_link = \"tool\"",
+        "tip_link = \"gripper\"",
+    );
+    assert_mentions(
+        &case.run_fails(),
+        &[
+            "akasha.urdf",
+            "link `gripper`",
+            "tip link",
+            "does not exist",
+        ],
+    );
+    let case = Case::new();
+    case.edit("robot.toml", "link = \"base_link\"", "link = \"chassis\"");
+    assert_mentions(
+        &case.fails(&["check", "robot.toml"]),
+        &["link `chassis`", "base link"],
+    );
+}
+
+#[test]
+fn tip_not_below_base() {
+    let case = Case::new();
+    case.edit("robot.toml", "link = \"base_link\"", "link = \"forearm\"");
+    case.edit(
+        "robot.toml",
+        "tip_link = \"tool\"",
+        "tip_link = \"upper_arm\"",
+    );
+    assert_mentions(
+        &case.fails(&["check", "robot.toml"]),
+        &[
+            "akasha.urdf",
+            "`upper_arm` is not below base link `forearm`",
+        ],
+    );
+    assert_mentions(
+        &case.fails(&[
+            "inspect",
+            "akasha.urdf",
+            "--base",
+            "tool",
+            "--tip",
+            "base_link",
+            "--json",
+        ]),
+        &["`base_link` is not below base link `tool`"],
+    );
+}
+
+#[test]
+fn unsupported_joint_kinds() {
+    for kind in ["planar", "floating"] {
+        let case = Case::new();
+        case.edit(
+            "akasha.urdf",
+            "<joint name=\"q2\" type=\"revolute\">",
+            &format!("<joint name=\"q2\" type=\"{kind}\">"),
+        );
+        assert_mentions(
+            &case.run_fails(),
+            &["akasha.urdf", "joint `q2`", kind, "not supported"],
+        );
+    }
+}
+
+#[test]
+fn coordinate_count_mismatch() {
+    let case = Case::new();
+    case.edit(
+        "experiment1.toml",
+        "q = [0.0, 0.0, 0.0, ",
+        "q = [0.0, 0.0, ",
+    );
+    assert_mentions(
+        &case.run_fails(),
+        &[
+            "experiment1.toml",
+            "initial.q",
+            "has 5 values",
+            "6 coordinates",
+        ],
+    );
+    assert_mentions(
+        &case.fails(&["inspect", "robot.toml", "--q", "0,0,0"]),
+        &["--q", "has 3 values"],
+    );
+}
+
+#[test]
+fn nan_and_infinite_values() {
+    let cases = [
+        ("duration = 30.0", "duration = inf", "duration"),
+        ("period = 0.1", "period = nan", "period"),
+        (
+            "gains = [0.9, 0.9, 0.9]",
+            "gains = [0.9, nan, 0.9]",
+            "task.gains",
+        ),
+        (
+            "q = [0.0, 0.0, 0.0,",
+            "q = [nan, 0.0, 0.0,",
+            "initial.q (x)",
+        ),
+        ("weight = 1.0", "weight = inf", "objectives[0].weight"),
+        ("q2 = 1.22", "q2 = \"1/0\"", "objectives[0].targets.q2"),
+        ("x = \"0.5 + 0.2*t\"", "x = \"sqrt(-1)\"", "trajectory x"),
+    ];
+    for (from, to, field) in cases {
+        let case = Case::new();
+        case.edit("experiment1.toml", from, to);
+        let stderr = case.run_fails();
+        assert_mentions(&stderr, &[field]);
+        assert!(
+            stderr.contains("experiment1.toml") || field.starts_with("trajectory"),
+            "{stderr}"
+        );
+    }
+    let case = Case::new();
+    case.edit(
+        "akasha.urdf",
+        "<origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/>",
+        "<origin xyz=\"0 0 nan\" rpy=\"0 0 0\"/>",
+    );
+    assert_mentions(
+        &case.fails(&["check", "robot.toml"]),
+        &["akasha.urdf", "joint `q2`", "origin xyz", "NaN"],
+    );
+}
+
+#[test]
+fn non_positive_period() {
+    for period in ["0.0", "-0.1"] {
+        let case = Case::new();
+        case.edit(
+            "experiment1.toml",
+            "period = 0.1",
+            &format!("period = {period}"),
+        );
+        assert_mentions(
+            &case.run_fails(),
+            &["experiment1.toml", "field `period`", "positive"],
+        );
+    }
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "period=0"]),
+        &["field `period`"],
+    );
+}
+
+#[test]
+fn gains_outside_the_unit_interval() {
+    for gains in [
+        "[1.0, 0.9, 0.9]",
+        "[0.9, 0.0, 0.9]",
+        "[0.9, 0.9, 1.5]",
+        "[0.9, 0.9]",
+    ] {
+        let case = Case::new();
+        case.edit(
+            "experiment1.toml",
+            "gains = [0.9, 0.9, 0.9]",
+            &format!("gains = {gains}"),
+        );
+        assert_mentions(
+            &case.run_fails(),
+            &["experiment1.toml", "field `task.gains`"],
+        );
+    }
+}
+
+#[test]
+fn unknown_fields_names_and_overrides() {
+    let case = Case::new();
+    case.edit(
+        "experiment1.toml",
+        "period = 0.1",
+        "period = 0.1\nperiode = 0.1",
+    );
+    assert_mentions(
+        &case.run_fails(),
+        &["experiment1.toml", "unknown field `periode`"],
+    );
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--plant", "rk9"]),
+        &["--plant", "unknown plant `rk9`"],
+    );
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--solver", "magic"]),
+        &["field `solver`", "unknown solver `magic`"],
+    );
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "period.x=1"]),
+        &["--set period.x=1", "not a table"],
+    );
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "task.gainz=[0.5]"]),
+        &["unknown field `gainz`"],
+    );
+    assert_mentions(
+        &case.fails(&[
+            "run",
+            "experiment1.toml",
+            "--set",
+            "objectives.0.targets.q7=1",
+        ]),
+        &["objectives[0]", "no coordinate `q7`"],
+    );
+    case.edit(
+        "experiment1.toml",
+        "kind = \"position\"",
+        "kind = \"orientation\"",
+    );
+    assert_mentions(
+        &case.run_fails(),
+        &["field `task.kind`", "unknown task kind `orientation`"],
+    );
+}
+
+#[test]
+fn failure_leaves_existing_output_untouched() {
+    let case = Case::new();
+    let out = case.path("previous");
+    fs::create_dir(&out).unwrap();
+    fs::write(out.join("summary.json"), "old").unwrap();
+    case.edit("experiment1.toml", "period = 0.1", "period = -1");
+    let status = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+        .args(["run", "experiment1.toml", "--out", "previous"])
+        .current_dir(case.dir.path())
+        .output()
+        .unwrap();
+    assert!(!status.status.success());
+    assert_eq!(fs::read_to_string(out.join("summary.json")).unwrap(), "old");
+    assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
+}

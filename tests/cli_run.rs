@@ -1,0 +1,230 @@
+//! `nullspace run`, `inspect` and `check` end to end: files and formats of DESIGN.md section 6.
+
+use std::fs;
+use std::process::Command;
+
+use nullspace_kinematics::{AkashaModel, KinematicModel};
+use serde_json::Value;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+fn nullspace(args: &[&str]) -> String {
+    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "nullspace {args:?} failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap()
+}
+
+#[test]
+fn run_writes_summary_and_trajectory_in_the_documented_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("exp1");
+    let printed = nullspace(&["run", "--out", out.to_str().unwrap()]);
+    assert!(
+        printed.contains("akasha-experiment1") && printed.contains("tracking error"),
+        "{printed}"
+    );
+
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scenario",
+        "robot",
+        "solver",
+        "plant",
+        "T0",
+        "steps",
+        "tracking_error",
+        "limits",
+        "manipulability",
+        "clearance",
+        "solve_time_us",
+        "closed_form_share",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    for key in ["max", "rms", "final"] {
+        assert!(summary["tracking_error"][key].is_f64());
+    }
+    for key in [
+        "position_violations",
+        "max_position_violation",
+        "velocity_violations",
+        "max_velocity_violation",
+    ] {
+        assert!(summary["limits"][key].is_number(), "limits.{key}");
+    }
+    assert!(summary["clearance"]["min"].is_null());
+    for key in ["median", "p99", "max"] {
+        assert!(summary["solve_time_us"][key].as_f64().unwrap() > 0.0);
+    }
+    assert_eq!(summary["steps"], 300);
+    assert_eq!(summary["T0"], 0.1);
+    assert_eq!(summary["plant"], "exact");
+    assert_eq!(summary["solver"], "pseudo-inverse");
+    assert_eq!(summary["closed_form_share"], 1.0);
+    // The paper's point: the error vanishes; DESIGN.md's: the closed form breaks the q2 limit.
+    assert!(summary["tracking_error"]["final"].as_f64().unwrap() < 0.01);
+    assert!(
+        summary["limits"]["position_violations_by_coordinate"]["q2"]
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+
+    let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let expected = "t,q.x,q.y,q.psi,q.q1,q.q2,q.q3,v.u,v.w,v.q1,v.q2,v.q3,h.x,h.y,h.z,hd.x,hd.y,hd.z,e.x,e.y,e.z,manipulability,solve_us";
+    assert_eq!(header.join(","), expected);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 301);
+    let first = &rows[0];
+    assert!(
+        (first[4] + 29.0 * std::f64::consts::PI / 36.0).abs() < 1e-12,
+        "initial q1"
+    );
+    for row in &rows {
+        assert_eq!(row.len(), header.len());
+        for axis in 0..3 {
+            assert!(
+                (row[18 + axis] - (row[15 + axis] - row[12 + axis])).abs() < 1e-12,
+                "e = hd - h"
+            );
+        }
+    }
+    // Row k is the state at k: the desired path at t = 10 s.
+    let at_10 = &rows[100];
+    assert!((at_10[0] - 10.0).abs() < 1e-12 && (at_10[15] - 2.5).abs() < 1e-12);
+}
+
+#[test]
+fn set_overrides_change_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fast");
+    nullspace(&[
+        "run",
+        "robots/akasha/experiment1.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "task.gains=[0.5,0.5,0.5]",
+        "--set",
+        "duration=5",
+        "--plant",
+        "design",
+    ]);
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 50);
+    assert_eq!(summary["plant"], "design");
+    assert!(
+        summary["tracking_error"]["max_after_settling"]
+            .as_f64()
+            .unwrap()
+            < 1e-3
+    );
+}
+
+#[test]
+fn inspect_json_matches_the_analytic_model() {
+    let q = [0.3, -0.2, 0.4, 0.5, 0.7, -1.1];
+    let q_text = q.map(|x| x.to_string()).join(",");
+    let printed = nullspace(&[
+        "inspect",
+        "robots/akasha/robot.toml",
+        "--q",
+        &q_text,
+        "--json",
+    ]);
+    let value: Value = serde_json::from_str(&printed).unwrap();
+    let model = AkashaModel::default();
+    let mut data = model.new_data();
+    model.compute(&q, &mut data).unwrap();
+    assert_eq!(value["robot"], "akasha");
+    assert_eq!(
+        value["coordinates"],
+        serde_json::json!(["x", "y", "psi", "q1", "q2", "q3"])
+    );
+    assert_eq!(
+        value["inputs"],
+        serde_json::json!(["u", "w", "q1", "q2", "q3"])
+    );
+    for i in 0..3 {
+        assert!(
+            (value["position"][i].as_f64().unwrap() - data.tool().translation.vector[i]).abs()
+                < 1e-12
+        );
+    }
+    let rotation = data.tool().rotation.to_rotation_matrix();
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!((value["rotation"][i][j].as_f64().unwrap() - rotation[(i, j)]).abs() < 1e-12);
+        }
+    }
+    for i in 0..6 {
+        for j in 0..5 {
+            assert!(
+                (value["jacobian"][i][j].as_f64().unwrap() - data.jacobian()[(i, j)]).abs() < 1e-12
+            );
+        }
+    }
+    let j = data.jacobian().rows(0, 3).clone_owned();
+    let w = (&j * j.transpose()).determinant().sqrt();
+    assert!((value["manipulability"].as_f64().unwrap() - w).abs() < 1e-12);
+}
+
+#[test]
+fn inspect_bare_urdf_uses_a_fixed_base_and_expressions() {
+    let printed = nullspace(&[
+        "inspect",
+        "robots/akasha/akasha.urdf",
+        "--base",
+        "base_link",
+        "--tip",
+        "tool",
+        "--q",
+        "0,pi/2,-pi/2",
+        "--json",
+    ]);
+    let value: Value = serde_json::from_str(&printed).unwrap();
+    assert_eq!(value["coordinates"], serde_json::json!(["q1", "q2", "q3"]));
+    let p: Vec<f64> = (0..3)
+        .map(|i| value["position"][i].as_f64().unwrap())
+        .collect();
+    // Upper arm straight up, forearm horizontal: tool at (a + l3, 0, h + l1 + l2).
+    assert!(
+        (p[0] - 0.4).abs() < 1e-12 && p[1].abs() < 1e-12 && (p[2] - 0.5).abs() < 1e-12,
+        "{p:?}"
+    );
+}
+
+#[test]
+fn check_prints_chain_coordinates_inputs_and_limits() {
+    let printed = nullspace(&["check", "robots/akasha/robot.toml"]);
+    for needle in [
+        "robot akasha: OK",
+        "unicycle",
+        "base_link",
+        "tool",
+        "3 moving joints",
+        "q2",
+        "[-0.3500, 2.8000]",
+        "u ",
+        "|v| <= 0.6000",
+    ] {
+        assert!(
+            printed.contains(needle),
+            "expected {needle:?} in\n{printed}"
+        );
+    }
+}
