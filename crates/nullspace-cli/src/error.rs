@@ -44,14 +44,14 @@ pub enum CliError {
     },
     /// The robot could not be loaded.
     #[error(transparent)]
-    Robot(#[from] KinematicsError),
+    Robot(Box<KinematicsError>),
     /// The controller or simulation failed.
     #[error("{}: {source}", path.display())]
     Control {
         /// The scenario file.
         path: PathBuf,
         /// The control error.
-        source: ControlError,
+        source: Box<ControlError>,
     },
     /// A command-line option is invalid.
     #[error("{option}: {message}")]
@@ -63,7 +63,20 @@ pub enum CliError {
     },
 }
 
+impl From<KinematicsError> for CliError {
+    fn from(err: KinematicsError) -> Self {
+        CliError::Robot(Box::new(err))
+    }
+}
+
 impl CliError {
+    pub(crate) fn control(path: &std::path::Path, source: ControlError) -> Self {
+        CliError::Control {
+            path: path.to_path_buf(),
+            source: Box::new(source),
+        }
+    }
+
     pub(crate) fn field(
         path: &std::path::Path,
         field: impl Into<String>,

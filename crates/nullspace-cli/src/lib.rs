@@ -29,7 +29,7 @@ pub enum Command {
     Run {
         /// Scenario file (default: robots/akasha/experiment1.toml).
         scenario: Option<PathBuf>,
-        /// Output folder (default: out/<scenario name>).
+        /// Output folder (default: `out/<scenario name>`).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Solver: pseudo-inverse.

@@ -384,10 +384,7 @@ impl Scenario {
             &self.q0,
             spec.duration,
         )
-        .map_err(|source| CliError::Control {
-            path: path.to_path_buf(),
-            source,
-        })
+        .map_err(|source| CliError::control(path, source))
     }
 
     fn solver(&self) -> Result<Box<dyn RedundancySolver>, CliError> {

@@ -2,10 +2,10 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
+use nalgebra::{DVector, Isometry3, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 use nullspace_objectives::{Objective, ObjectiveContext};
-use nullspace_solvers::{RedundancySolver, SolveReport, VelocityProblem, manipulability};
+use nullspace_solvers::{RedundancySolver, SolveReport, VelocityProblem};
 
 use crate::{ControlError, Task};
 
@@ -16,8 +16,6 @@ pub struct StepOutcome {
     pub report: SolveReport,
     /// Task error `e(k) = h_d(k) - h(k)` (orientation rows zero for position tasks).
     pub error: Vector6<f64>,
-    /// Manipulability `sqrt(det(J J^T))` of the task rows at `q(k)`.
-    pub manipulability: f64,
 }
 
 /// An objective with its weight `H_i` in `v0 = sum_i H_i objective_i`.
@@ -59,7 +57,6 @@ pub struct TrackingController {
     problem: VelocityProblem,
     objective_velocity: DVector<f64>,
     command: DVector<f64>,
-    gram_scratch: DMatrix<f64>,
 }
 
 impl TrackingController {
@@ -79,7 +76,6 @@ impl TrackingController {
             problem: VelocityProblem::new(m, nv),
             objective_velocity: DVector::zeros(nv),
             command: DVector::zeros(nv),
-            gram_scratch: DMatrix::zeros(m, m),
             model,
             task,
             period,
@@ -222,7 +218,6 @@ impl TrackingController {
         Ok(StepOutcome {
             report,
             error: self.task.error(desired_now, &actual),
-            manipulability: manipulability(&self.problem.jacobian, &mut self.gram_scratch),
         })
     }
 

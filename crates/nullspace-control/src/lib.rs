@@ -21,7 +21,7 @@ mod trajectory;
 pub use controller::{StepOutcome, TrackingController};
 pub use error::ControlError;
 pub use expression::{TimeExpression, evaluate_constant};
-pub use log::SimulationLog;
+pub use log::{SimulationLog, StepRecord};
 pub use metrics::{Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Timing};
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::Simulation;

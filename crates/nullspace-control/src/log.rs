@@ -38,6 +38,25 @@ pub struct SimulationLog {
     pub closed_form: Vec<bool>,
     /// Damping applied by the solver (0 away from singularities).
     pub damping: Vec<f64>,
+    /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
+    pub solver_bound_violations: Vec<u32>,
+}
+
+/// The facts of one step besides `q(k)` and `v(k)`, as [`SimulationLog::push`] records them.
+#[derive(Debug, Clone, Copy)]
+pub struct StepRecord<'a> {
+    /// Time of the step.
+    pub t: f64,
+    /// Tool pose `h(k)` as the controller saw it.
+    pub actual: &'a Isometry3<f64>,
+    /// Desired pose `h_d(k)`.
+    pub desired: &'a Isometry3<f64>,
+    /// What the controller reported.
+    pub outcome: &'a StepOutcome,
+    /// Manipulability of the task rows at `q(k)`.
+    pub manipulability: f64,
+    /// Wall time of the control step in microseconds.
+    pub solve_us: f64,
 }
 
 impl SimulationLog {
@@ -58,31 +77,25 @@ impl SimulationLog {
             solve_us: Vec::with_capacity(rows),
             closed_form: Vec::with_capacity(rows),
             damping: Vec::with_capacity(rows),
+            solver_bound_violations: Vec::with_capacity(rows),
         }
     }
 
-    /// Appends one row.
-    #[allow(clippy::too_many_arguments)]
-    pub fn push(
-        &mut self,
-        t: f64,
-        q: &[f64],
-        v: &DVector<f64>,
-        actual: &Isometry3<f64>,
-        desired: &Isometry3<f64>,
-        outcome: &StepOutcome,
-        solve_us: f64,
-    ) {
-        self.time.push(t);
+    /// Appends one row: coordinates `q(k)`, command `v(k)` and the step's other facts.
+    pub fn push(&mut self, q: &[f64], v: &DVector<f64>, record: &StepRecord<'_>) {
+        let report = &record.outcome.report;
+        self.time.push(record.t);
         self.q.extend_from_slice(q);
         self.v.extend_from_slice(v.as_slice());
-        self.h.push(actual.translation.vector.into());
-        self.hd.push(desired.translation.vector.into());
-        self.error.push(outcome.error.into());
-        self.manipulability.push(outcome.manipulability);
-        self.solve_us.push(solve_us);
-        self.closed_form.push(outcome.report.closed_form);
-        self.damping.push(outcome.report.damping);
+        self.h.push(record.actual.translation.vector.into());
+        self.hd.push(record.desired.translation.vector.into());
+        self.error.push(record.outcome.error.into());
+        self.manipulability.push(record.manipulability);
+        self.solve_us.push(record.solve_us);
+        self.closed_form.push(report.closed_form);
+        self.damping.push(report.damping);
+        self.solver_bound_violations
+            .push(report.bound_violations as u32);
     }
 
     /// Number of rows.

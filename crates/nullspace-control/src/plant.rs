@@ -76,14 +76,15 @@ impl Plant {
         q0: &[f64],
         actuator: Actuator,
     ) -> Result<Self, ControlError> {
-        if let Some(tau) = actuator.time_constant {
-            if !(tau >= 0.0 && tau.is_finite()) {
-                return Err(ControlError::InvalidParameter {
-                    field: "actuator time constant",
-                    value: tau,
-                    expected: "it must be a finite, non-negative number of seconds",
-                });
-            }
+        if let Some(tau) = actuator
+            .time_constant
+            .filter(|tau| !(*tau >= 0.0 && tau.is_finite()))
+        {
+            return Err(ControlError::InvalidParameter {
+                field: "actuator time constant",
+                value: tau,
+                expected: "it must be a finite, non-negative number of seconds",
+            });
         }
         let mut data = model.new_data();
         model.compute(q0, &mut data)?;

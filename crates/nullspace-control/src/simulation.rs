@@ -2,6 +2,9 @@
 
 use std::time::Instant;
 
+use nullspace_solvers::Manipulability;
+
+use crate::log::StepRecord;
 use crate::{
     Actuator, ControlError, Plant, PlantKind, SimulationLog, TrackingController, Trajectory,
 };
@@ -17,6 +20,7 @@ pub struct Simulation {
     trajectory: Box<dyn Trajectory>,
     plant: Plant,
     steps: usize,
+    manipulability: Manipulability,
 }
 
 impl Simulation {
@@ -42,6 +46,7 @@ impl Simulation {
             trajectory,
             plant,
             steps,
+            manipulability: Manipulability::default(),
         })
     }
 
@@ -83,15 +88,19 @@ impl Simulation {
             )?;
             let elapsed_us = started.elapsed().as_secs_f64() * 1e6;
             let actual = measured.unwrap_or(*self.controller.kinematics().tool());
-            log.push(
+            // A metric of the run, not part of the control step: computed outside its timing.
+            let manipulability = self
+                .manipulability
+                .compute(&self.controller.problem().jacobian);
+            let record = StepRecord {
                 t,
-                self.plant.state(),
-                self.controller.command(),
-                &actual,
-                &desired_now,
-                &outcome,
-                elapsed_us,
-            );
+                actual: &actual,
+                desired: &desired_now,
+                outcome: &outcome,
+                manipulability,
+                solve_us: elapsed_us,
+            };
+            log.push(self.plant.state(), self.controller.command(), &record);
             if k < self.steps {
                 self.plant.advance(
                     model.as_ref(),

@@ -140,13 +140,11 @@ impl WaypointTrajectory {
                     "waypoint {i}: either every waypoint has an orientation (rpy) or none has"
                 )));
             }
-            if let Some(&last) = times.last() {
-                if w.time <= last {
-                    return Err(ControlError::Waypoints(format!(
-                        "waypoint {i}: time {} does not come after {last}",
-                        w.time
-                    )));
-                }
+            if let Some(&last) = times.last().filter(|&&last| w.time <= last) {
+                return Err(ControlError::Waypoints(format!(
+                    "waypoint {i}: time {} does not come after {last}",
+                    w.time
+                )));
             }
             let [roll, pitch, yaw] = w.rpy.unwrap_or([0.0; 3]);
             times.push(w.time);

@@ -12,7 +12,7 @@
 //!      h + l1 + l2 sin q2 + l3 sin(q2 + q3)]
 //! ```
 
-use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DVector, Isometry3, Quaternion, Translation3, UnitQuaternion};
 
 use crate::model::{KinematicModel, KinematicsData, Limits, check_state};
 use crate::{BaseKind, KinematicsError};
@@ -112,36 +112,38 @@ impl KinematicModel for AkashaModel {
         check_state(self, q, data)?;
         let AkashaDimensions { a, h, l1, l2, l3 } = self.dims;
         let (x, y, psi, q1, q2, q3) = (q[0], q[1], q[2], q[3], q[4], q[5]);
-        let (sp, cp) = psi.sin_cos();
+        // Half-angle sines and cosines give both the quaternions and, by the double-angle
+        // formulas, the full-angle values: four sin_cos calls instead of eight.
+        let half = |angle: f64| (0.5 * angle).sin_cos();
+        let full = |(s, c): (f64, f64)| (2.0 * s * c, c * c - s * s);
         let phi = psi + q1;
-        let (sf, cf) = phi.sin_cos();
-        let (s2, c2) = q2.sin_cos();
-        let (s23, c23) = (q2 + q3).sin_cos();
+        let (h_psi, h_phi, h_2, h_23) = (half(psi), half(phi), half(q2), half(q2 + q3));
+        let ((sp, cp), (sf, cf)) = (full(h_psi), full(h_phi));
+        let ((s2, c2), (s23, c23)) = (full(h_2), full(h_23));
         let r = l2 * c2 + l3 * c23;
         let z = h + l1 + l2 * s2 + l3 * s23;
         let px = x + a * cp + r * cf;
         let py = y + a * sp + r * sf;
 
-        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi);
-        let pitch_axis = -Vector3::y_axis();
-        data.base = BaseKind::Unicycle.placement(&q[..3]);
-        data.tool = Isometry3::from_parts(
-            Translation3::new(px, py, z),
-            yaw * UnitQuaternion::from_axis_angle(&pitch_axis, q2 + q3),
-        );
+        // Rz(angle) and a pitch by angle about -y, from half angles (w, i, j, k order).
+        let yaw =
+            |(s, c): (f64, f64)| UnitQuaternion::new_unchecked(Quaternion::new(c, 0.0, 0.0, s));
+        let yaw_pitch = |(sy, cy): (f64, f64), (sp, cp): (f64, f64)| {
+            UnitQuaternion::new_unchecked(Quaternion::new(cy * cp, sy * sp, -cy * sp, sy * cp))
+        };
+        let base_rotation = yaw(h_psi);
+        data.base = Isometry3::from_parts(Translation3::new(x, y, 0.0), base_rotation);
+        data.tool = Isometry3::from_parts(Translation3::new(px, py, z), yaw_pitch(h_phi, h_23));
         let arm_base = Translation3::new(x + a * cp, y + a * sp, h);
-        data.joint_frames[0] = Isometry3::from_parts(arm_base, data.base.rotation);
+        data.joint_frames[0] = Isometry3::from_parts(arm_base, base_rotation);
         let shoulder = Translation3::new(arm_base.x, arm_base.y, h + l1);
-        data.joint_frames[1] = Isometry3::from_parts(shoulder, yaw);
+        data.joint_frames[1] = Isometry3::from_parts(shoulder, yaw(h_phi));
         let elbow = Translation3::new(
             arm_base.x + l2 * c2 * cf,
             arm_base.y + l2 * c2 * sf,
             h + l1 + l2 * s2,
         );
-        data.joint_frames[2] = Isometry3::from_parts(
-            elbow,
-            yaw * UnitQuaternion::from_axis_angle(&pitch_axis, q2),
-        );
+        data.joint_frames[2] = Isometry3::from_parts(elbow, yaw_pitch(h_phi, h_2));
 
         // Pitch axes of q2 and q3 in world axes: Rz(phi) (0, -1, 0).
         let (ax, ay) = (sf, -cf);

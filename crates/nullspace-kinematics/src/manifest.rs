@@ -103,7 +103,7 @@ impl RobotManifest {
     fn validate(&self, path: &Path) -> Result<(), KinematicsError> {
         let context = path.display().to_string();
         let positive = |field: &str, value: Option<f64>| match value {
-            Some(v) if !(v > 0.0) => Err(KinematicsError::InvalidValue {
+            Some(v) if v.is_nan() || v <= 0.0 => Err(KinematicsError::InvalidValue {
                 context: context.clone(),
                 field: field.to_string(),
                 value: v,

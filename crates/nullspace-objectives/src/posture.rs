@@ -172,7 +172,7 @@ mod tests {
             let mut posture = Posture::new(&model, &[("psi", goal, 1.0)]).unwrap();
             let v0 = evaluate(&mut posture, &model, &[0.0, 0.0, psi, 0.0, 0.0, 0.0]);
             prop_assert!(v0[1].abs() <= std::f64::consts::PI + 1e-12);
-            prop_assert!(((psi + v0[1]) - goal).rem_euclid(std::f64::consts::TAU).min(((goal - psi - v0[1])).rem_euclid(std::f64::consts::TAU)) < 1e-9);
+            prop_assert!(wrap_angle(psi + v0[1] - goal).abs() < 1e-9, "turning by w lands on the goal heading");
         }
     }
 

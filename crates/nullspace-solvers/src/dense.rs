@@ -6,64 +6,114 @@
 
 use nalgebra::{DMatrix, DVector};
 
-/// Factors the symmetric matrix `a` in place as `L L^T` (lower triangle of `a` becomes `L`).
+/// Factors the symmetric matrix `a` in place as `L L^T` (lower triangle of `a` becomes `L`)
+/// and writes `1 / L_ii` into `inverse_diagonal`, so that solves multiply instead of divide.
 ///
 /// Returns `false`, leaving `a` partly overwritten, when a pivot is not positive (the matrix is
 /// not numerically positive definite).
-pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
+pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, inverse_diagonal: &mut DVector<f64>) -> bool {
     let n = a.nrows();
+    let l = a.as_mut_slice();
     for j in 0..n {
-        let mut diagonal = a[(j, j)];
+        let mut diagonal = l[j + j * n];
         for k in 0..j {
-            diagonal -= a[(j, k)] * a[(j, k)];
+            diagonal -= l[j + k * n] * l[j + k * n];
         }
-        if !(diagonal > 0.0) {
+        if diagonal.is_nan() || diagonal <= 0.0 {
             return false;
         }
         let pivot = diagonal.sqrt();
-        a[(j, j)] = pivot;
+        let inverse = 1.0 / pivot;
+        l[j + j * n] = pivot;
+        inverse_diagonal[j] = inverse;
         for i in j + 1..n {
-            let mut value = a[(i, j)];
+            let mut value = l[i + j * n];
             for k in 0..j {
-                value -= a[(i, k)] * a[(j, k)];
+                value -= l[i + k * n] * l[j + k * n];
             }
-            a[(i, j)] = value / pivot;
+            l[i + j * n] = value * inverse;
         }
     }
     true
 }
 
-/// Solves `L L^T x = x` in place with the factor left by [`cholesky_in_place`].
-pub(crate) fn cholesky_solve_in_place(l: &DMatrix<f64>, x: &mut DVector<f64>) {
+/// Solves `L L^T x = x` in place with the factor and inverse diagonal of [`cholesky_in_place`].
+pub(crate) fn cholesky_solve_in_place(
+    l: &DMatrix<f64>,
+    inverse_diagonal: &DVector<f64>,
+    x: &mut DVector<f64>,
+) {
     let n = l.nrows();
+    let l = l.as_slice();
     for i in 0..n {
         let mut value = x[i];
         for k in 0..i {
-            value -= l[(i, k)] * x[k];
+            value -= l[i + k * n] * x[k];
         }
-        x[i] = value / l[(i, i)];
+        x[i] = value * inverse_diagonal[i];
     }
     for i in (0..n).rev() {
         let mut value = x[i];
         for k in i + 1..n {
-            value -= l[(k, i)] * x[k];
+            value -= l[k + i * n] * x[k];
         }
-        x[i] = value / l[(i, i)];
+        x[i] = value * inverse_diagonal[i];
     }
 }
 
-/// A lower bound of the smallest eigenvalue of an SPD matrix from its Cholesky factor and trace.
+/// A lower bound of the smallest eigenvalue of `A = L L^T` from its Cholesky factor `L`.
 ///
-/// With eigenvalues `l1 <= ... <= ln`, `det = l1 * (l2 ... ln) <= l1 * (tr / (n - 1))^(n - 1)`,
-/// so `l1 >= det / (tr / (n - 1))^(n - 1)`; `det` is the squared product of the factor's diagonal.
-pub(crate) fn min_eigenvalue_lower_bound(l: &DMatrix<f64>, trace: f64) -> f64 {
+/// `lambda_min(A) = 1 / |A^-1|_2 = 1 / |L^-1|_2^2 >= 1 / |L^-1|_F^2`, and since
+/// `|L^-1|_F^2 <= m |L^-1|_2^2` the bound is never below `lambda_min / m`: tight enough to
+/// decide cheaply that no damping is needed, whatever the spread of the other eigenvalues.
+/// `L^-1` is formed column by column by forward substitution (m^3 / 6 flops), in `scratch`.
+pub(crate) fn min_eigenvalue_lower_bound(
+    l: &DMatrix<f64>,
+    inverse_diagonal: &DVector<f64>,
+    scratch: &mut DVector<f64>,
+) -> f64 {
     let n = l.nrows();
-    let det: f64 = (0..n).map(|i| l[(i, i)] * l[(i, i)]).product();
-    if n <= 1 {
-        return det;
+    let mut frobenius_squared = 0.0;
+    for k in 0..n {
+        // Column k of L^-1: solve L x = e_k; entries above k are zero.
+        for i in k..n {
+            let mut value = if i == k { 1.0 } else { 0.0 };
+            for p in k..i {
+                value -= l[(i, p)] * scratch[p];
+            }
+            scratch[i] = value * inverse_diagonal[i];
+            frobenius_squared += scratch[i] * scratch[i];
+        }
     }
-    let mean_rest = trace / (n - 1) as f64;
-    det / mean_rest.powi(n as i32 - 1)
+    1.0 / frobenius_squared
+}
+
+/// Writes `J M^-1 J^T` (m x m) for the m x n matrix `J` and weights `w` (`None`: all ones).
+pub(crate) fn weighted_gram(
+    jacobian: &DMatrix<f64>,
+    weights: Option<&DVector<f64>>,
+    gram: &mut DMatrix<f64>,
+) {
+    let m = jacobian.nrows();
+    gram.fill(0.0);
+    if m == 0 {
+        return;
+    }
+    let g = gram.as_mut_slice();
+    for (j, column) in jacobian.as_slice().chunks_exact(m).enumerate() {
+        let inverse_weight = weights.map_or(1.0, |w| 1.0 / w[j]);
+        for (i, &jij) in column.iter().enumerate() {
+            let scaled = jij * inverse_weight;
+            for (k, &jkj) in column.iter().enumerate().take(i + 1) {
+                g[i + k * m] += scaled * jkj;
+            }
+        }
+    }
+    for i in 0..m {
+        for k in 0..i {
+            g[k + i * m] = g[i + k * m];
+        }
+    }
 }
 
 /// Smallest eigenvalue of the symmetric matrix `a` by cyclic Jacobi rotations, in place.
@@ -126,13 +176,24 @@ mod tests {
 
     proptest! {
         #[test]
+        fn weighted_gram_matches_nalgebra(m in 1usize..7, n in 1usize..9, seed in prop::collection::vec(-1.0..1.0f64, 64)) {
+            let j = DMatrix::from_iterator(m, n, seed.iter().copied().cycle().take(m * n));
+            let w = DVector::from_iterator(n, seed.iter().map(|x| 0.5 + x.abs()).cycle().take(n));
+            let expected = &j * DMatrix::from_diagonal(&w.map(|x| 1.0 / x)) * j.transpose();
+            let mut gram = DMatrix::zeros(m, m);
+            weighted_gram(&j, Some(&w), &mut gram);
+            prop_assert!((gram - expected).amax() < 1e-12);
+        }
+
+        #[test]
         fn cholesky_solves_spd_systems(n in 1usize..7, seed in prop::collection::vec(-1.0..1.0f64, 64)) {
             let a = spd(n, &seed) + DMatrix::identity(n, n) * 1e-3;
             let x_true = DVector::from_iterator(n, seed.iter().copied().skip(3).take(n));
             let mut x = &a * &x_true;
             let mut l = a.clone();
-            prop_assert!(cholesky_in_place(&mut l));
-            cholesky_solve_in_place(&l, &mut x);
+            let mut d = DVector::zeros(n);
+            prop_assert!(cholesky_in_place(&mut l, &mut d));
+            cholesky_solve_in_place(&l, &d, &mut x);
             prop_assert!((x - x_true).amax() < 1e-6);
         }
 
@@ -144,9 +205,12 @@ mod tests {
             let found = min_eigenvalue_in_place(&mut scratch);
             prop_assert!((found - expected).abs() < 1e-10 * (1.0 + expected.abs()), "{found} vs {expected}");
             let mut l = a.clone();
-            prop_assert!(cholesky_in_place(&mut l));
-            let bound = min_eigenvalue_lower_bound(&l, a.trace());
+            let mut d = DVector::zeros(n);
+            prop_assert!(cholesky_in_place(&mut l, &mut d));
+            let mut scratch = DVector::zeros(n);
+            let bound = min_eigenvalue_lower_bound(&l, &d, &mut scratch);
             prop_assert!(bound <= expected * (1.0 + 1e-9) && bound > 0.0);
+            prop_assert!(bound >= expected / n as f64 * (1.0 - 1e-9), "bound {bound} below lambda_min / m");
         }
     }
 }

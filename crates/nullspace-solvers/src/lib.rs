@@ -33,31 +33,36 @@ pub trait RedundancySolver: Send {
     ) -> Result<SolveReport, SolverError>;
 }
 
-/// Manipulability `w = sqrt(det(J J^T))` of an m x n Jacobian, using `gram` (m x m) as scratch.
+/// Manipulability `w = sqrt(det(J J^T))` of m x n Jacobians, with its own scratch space.
 ///
-/// Zero when `J` is rank deficient. Allocates only if `gram` has the wrong shape.
+/// Zero when `J` is rank deficient. Allocates only when the row count changes.
 ///
 /// ```
 /// use nalgebra::DMatrix;
 /// let j = DMatrix::from_row_slice(2, 3, &[2.0, 0.0, 0.0, 0.0, 3.0, 0.0]);
-/// let mut scratch = DMatrix::zeros(2, 2);
-/// assert!((nullspace_solvers::manipulability(&j, &mut scratch) - 6.0).abs() < 1e-12);
+/// let mut manipulability = nullspace_solvers::Manipulability::default();
+/// assert!((manipulability.compute(&j) - 6.0).abs() < 1e-12);
 /// ```
-pub fn manipulability(jacobian: &nalgebra::DMatrix<f64>, gram: &mut nalgebra::DMatrix<f64>) -> f64 {
-    let m = jacobian.nrows();
-    if gram.shape() != (m, m) {
-        *gram = nalgebra::DMatrix::zeros(m, m);
-    }
-    for i in 0..m {
-        for j in 0..=i {
-            let value = jacobian.row(i).dot(&jacobian.row(j));
-            gram[(i, j)] = value;
-            gram[(j, i)] = value;
+#[derive(Debug, Clone, Default)]
+pub struct Manipulability {
+    gram: nalgebra::DMatrix<f64>,
+    inverse_diagonal: DVector<f64>,
+}
+
+impl Manipulability {
+    /// `sqrt(det(J J^T))`.
+    pub fn compute(&mut self, jacobian: &nalgebra::DMatrix<f64>) -> f64 {
+        let m = jacobian.nrows();
+        if self.gram.shape() != (m, m) {
+            self.gram = nalgebra::DMatrix::zeros(m, m);
+            self.inverse_diagonal = DVector::zeros(m);
         }
-    }
-    if dense::cholesky_in_place(gram) {
-        (0..m).map(|i| gram[(i, i)]).product()
-    } else {
-        0.0
+        dense::weighted_gram(jacobian, None, &mut self.gram);
+        // det(J J^T) is the squared product of the Cholesky pivots; a failed pivot is rank loss.
+        if dense::cholesky_in_place(&mut self.gram, &mut self.inverse_diagonal) {
+            self.gram.diagonal().product()
+        } else {
+            0.0
+        }
     }
 }

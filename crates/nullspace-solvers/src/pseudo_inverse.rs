@@ -3,7 +3,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::dense::{
-    cholesky_in_place, cholesky_solve_in_place, min_eigenvalue_in_place, min_eigenvalue_lower_bound,
+    cholesky_in_place, cholesky_solve_in_place, min_eigenvalue_in_place,
+    min_eigenvalue_lower_bound, weighted_gram,
 };
 use crate::{RedundancySolver, SolveReport, SolveStatus, SolverError, VelocityProblem};
 
@@ -65,11 +66,12 @@ impl Damping {
 #[derive(Debug, Clone, Default)]
 pub struct PseudoInverse {
     damping: Damping,
-    weighted_transpose: DMatrix<f64>,
     gram: DMatrix<f64>,
     factor: DMatrix<f64>,
     task_rhs: DVector<f64>,
     residual: DVector<f64>,
+    inverse_column: DVector<f64>,
+    inverse_diagonal: DVector<f64>,
     row_values: DVector<f64>,
     violated: Vec<usize>,
 }
@@ -94,12 +96,13 @@ impl PseudoInverse {
     }
 
     fn resize(&mut self, m: usize, n: usize, p: usize) {
-        if self.gram.shape() != (m, m) || self.weighted_transpose.shape() != (n, m) {
-            self.weighted_transpose = DMatrix::zeros(n, m);
+        if self.gram.shape() != (m, m) || self.violated.capacity() < n {
             self.gram = DMatrix::zeros(m, m);
             self.factor = DMatrix::zeros(m, m);
             self.task_rhs = DVector::zeros(m);
             self.residual = DVector::zeros(m);
+            self.inverse_column = DVector::zeros(m);
+            self.inverse_diagonal = DVector::zeros(m);
             self.violated = Vec::with_capacity(n);
         }
         if self.row_values.len() != p {
@@ -112,8 +115,12 @@ impl PseudoInverse {
         self.factor.copy_from(&self.gram);
         let trace = self.gram.trace();
         let eps2 = self.damping.epsilon * self.damping.epsilon;
-        if cholesky_in_place(&mut self.factor) {
-            let bound = min_eigenvalue_lower_bound(&self.factor, trace);
+        if cholesky_in_place(&mut self.factor, &mut self.inverse_diagonal) {
+            let bound = min_eigenvalue_lower_bound(
+                &self.factor,
+                &self.inverse_diagonal,
+                &mut self.inverse_column,
+            );
             if bound >= eps2 {
                 return (0.0, bound);
             }
@@ -127,7 +134,7 @@ impl PseudoInverse {
             for i in 0..self.factor.nrows() {
                 self.factor[(i, i)] += lambda2;
             }
-            if cholesky_in_place(&mut self.factor) {
+            if cholesky_in_place(&mut self.factor, &mut self.inverse_diagonal) {
                 return (lambda2, sigma2);
             }
             // Rounding left the matrix indefinite: add the least damping that makes it definite.
@@ -158,28 +165,36 @@ impl RedundancySolver for PseudoInverse {
         self.resize(m, n, problem.constraint_bound.len());
         let jacobian = &problem.jacobian;
 
-        // M^-1 J^T, then the Gram matrix J M^-1 J^T.
-        for (j, &weight) in problem.weights.iter().enumerate() {
-            for i in 0..m {
-                self.weighted_transpose[(j, i)] = jacobian[(i, j)] / weight;
-            }
-        }
-        self.gram.gemm(1.0, jacobian, &self.weighted_transpose, 0.0);
+        weighted_gram(jacobian, Some(&problem.weights), &mut self.gram);
         let (damping, min_eigenvalue) = if m == 0 {
             (0.0, f64::INFINITY)
         } else {
             self.factor_gram()
         };
 
-        // v = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0)
-        self.task_rhs.copy_from(&problem.task_velocity);
-        self.task_rhs.gemv(-1.0, jacobian, &problem.preferred, 1.0);
-        cholesky_solve_in_place(&self.factor, &mut self.task_rhs);
+        // v = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0), column by column of J.
+        let columns = || jacobian.as_slice().chunks_exact(m.max(1)).take(n);
+        let y = self.task_rhs.as_mut_slice();
+        y.copy_from_slice(problem.task_velocity.as_slice());
+        for (column, &v0) in columns().zip(problem.preferred.iter()) {
+            y.iter_mut()
+                .zip(column)
+                .for_each(|(yi, &jij)| *yi -= jij * v0);
+        }
+        cholesky_solve_in_place(&self.factor, &self.inverse_diagonal, &mut self.task_rhs);
+        let y = self.task_rhs.as_slice();
+        let r = self.residual.as_mut_slice();
+        r.iter_mut()
+            .zip(problem.task_velocity.iter())
+            .for_each(|(ri, &bi)| *ri = -bi);
         v.copy_from(&problem.preferred);
-        v.gemv(1.0, &self.weighted_transpose, &self.task_rhs, 1.0);
-
-        self.residual.copy_from(&problem.task_velocity);
-        self.residual.gemv(1.0, jacobian, v, -1.0);
+        for ((vj, column), &weight) in v.iter_mut().zip(columns()).zip(problem.weights.iter()) {
+            let projected: f64 = column.iter().zip(y).map(|(&jij, &yi)| jij * yi).sum();
+            *vj += projected / weight;
+            r.iter_mut()
+                .zip(column)
+                .for_each(|(ri, &jij)| *ri += jij * *vj);
+        }
         let (bound_violations, worst_bound_violation) =
             bound_violations(problem, v, &mut self.violated);
         let (row_violations, worst_row_violation) =

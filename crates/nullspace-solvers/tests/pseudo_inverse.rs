@@ -194,3 +194,12 @@ fn bad_problems_are_typed_errors() {
             .contains("output v")
     );
 }
+
+#[test]
+fn empty_task_returns_the_preferred_velocity() {
+    let mut p = VelocityProblem::new(0, 3);
+    p.preferred.copy_from_slice(&[0.1, -0.2, 0.3]);
+    let mut v = DVector::zeros(3);
+    PseudoInverse::default().solve(&p, &mut v).unwrap();
+    assert_eq!(v, p.preferred);
+}

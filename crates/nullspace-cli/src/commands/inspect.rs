@@ -54,7 +54,6 @@ pub fn inspect_json(robot: &Robot, q: &[f64]) -> Result<serde_json::Value, CliEr
     let jacobian = data.jacobian();
     let rows = 3;
     let position_rows = DMatrix::from_fn(rows, robot.nv(), |i, j| jacobian[(i, j)]);
-    let mut scratch = DMatrix::zeros(rows, rows);
     Ok(json!({
         "robot": robot.name(),
         "coordinates": robot.coordinate_names(),
@@ -63,7 +62,7 @@ pub fn inspect_json(robot: &Robot, q: &[f64]) -> Result<serde_json::Value, CliEr
         "position": [tool.translation.x, tool.translation.y, tool.translation.z],
         "rotation": (0..3).map(|i| (0..3).map(|j| r[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "jacobian": (0..6).map(|i| (0..robot.nv()).map(|j| jacobian[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>(),
-        "manipulability": nullspace_solvers::manipulability(&position_rows, &mut scratch),
+        "manipulability": nullspace_solvers::Manipulability::default().compute(&position_rows),
     }))
 }
 

@@ -79,10 +79,7 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
     let task = simulation.controller().task().clone();
     let log = simulation
         .run(|_, _| {})
-        .map_err(|source| CliError::Control {
-            path: scenario.path.clone(),
-            source,
-        })?;
+        .map_err(|source| CliError::control(&scenario.path, source))?;
     let max_gain = task.gains().rows(0, task.rows()).max();
     let metrics = Metrics::from_log(&log, scenario.robot.limits(), max_gain);
     let summary = Summary {

@@ -1,0 +1,129 @@
+//! The control step allocates nothing after construction (DESIGN.md section 7).
+//!
+//! A counting global allocator wraps the system one; this file is its own test binary, so no
+//! other test shares the counter. Only allocations made by this thread are counted.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nullspace_control::{ExpressionTrajectory, Task, TaskKind, TrackingController, Trajectory};
+use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
+use nullspace_objectives::Posture;
+use nullspace_solvers::PseudoInverse;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|n| n.get());
+    f();
+    ALLOCATIONS.with(|n| n.get()) - before
+}
+
+fn controller(model: Arc<dyn KinematicModel>, kind: TaskKind) -> TrackingController {
+    let task = Task::new(kind, &[0.9]).unwrap();
+    let mut controller =
+        TrackingController::new(model.clone(), task, 0.1, Box::new(PseudoInverse::default()))
+            .unwrap();
+    let names: Vec<String> = model.coordinate_names().iter().skip(3).cloned().collect();
+    let targets: Vec<(&str, f64, f64)> = names.iter().map(|n| (n.as_str(), 0.3, 1.0)).collect();
+    controller
+        .add_objective(
+            1.0,
+            Box::new(Posture::new(model.as_ref(), &targets).unwrap()),
+        )
+        .unwrap();
+    controller
+}
+
+#[test]
+fn akasha_step_allocates_nothing() {
+    let akasha_urdf = Robot::from_manifest(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/akasha/robot.toml"
+    ))
+    .unwrap();
+    for model in [
+        Arc::new(AkashaModel::default()) as Arc<dyn KinematicModel>,
+        Arc::new(akasha_urdf),
+    ] {
+        let mut controller = controller(model, TaskKind::Position);
+        let trajectory = ExpressionTrajectory::position([
+            "0.5 + 0.2*t",
+            "0.3*sin(0.4*t)",
+            "0.5 + 0.1*sin(0.4*t)",
+        ])
+        .unwrap();
+        let q = [
+            0.0,
+            0.0,
+            0.0,
+            -29.0 * PI / 36.0,
+            2.0 * PI / 3.0,
+            4.0 * PI / 9.0,
+        ];
+        // The first step may size solver buffers; every later one must not allocate.
+        let target = trajectory.sample(0.0).unwrap();
+        controller.step(&q, None, &target, &target).unwrap();
+        let count = allocations_during(|| {
+            for k in 0..100 {
+                let now = trajectory.sample(k as f64 * 0.1).unwrap();
+                let next = trajectory.sample((k + 1) as f64 * 0.1).unwrap();
+                controller.step(&q, None, &now, &next).unwrap();
+            }
+        });
+        assert_eq!(count, 0, "{} allocations in 100 control steps", count);
+    }
+}
+
+#[test]
+fn pose_task_step_with_singular_damping_allocates_nothing() {
+    // AKASHA has 5 inputs for 6 pose rows: the Gram matrix is singular, so this exercises the
+    // damped path (Jacobi eigenvalues, refactorisation) as well.
+    let mut controller = controller(Arc::new(AkashaModel::default()), TaskKind::Pose);
+    let target = Isometry3::from_parts(
+        Translation3::new(0.7, 0.1, 0.4),
+        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+    );
+    let q = [0.0, 0.0, 0.0, 0.2, 0.8, -0.9];
+    let first = controller.step(&q, None, &target, &target).unwrap();
+    assert!(first.report.damping > 0.0);
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            controller.step(&q, None, &target, &target).unwrap();
+        }
+    });
+    assert_eq!(count, 0);
+}
+
+#[test]
+fn counter_sees_allocations() {
+    let count = allocations_during(|| {
+        let v: Vec<u64> = std::hint::black_box((0..10).collect());
+        drop(v);
+    });
+    assert!(count >= 1);
+}

@@ -1,0 +1,160 @@
+//! Real-world URDFs (tests/data/urdf, see its README for sources and licences) load, give the
+//! expected chains, and have Jacobians that match finite differences of their FK.
+
+use nalgebra::{Isometry3, Vector6};
+use nullspace_kinematics::{BaseKind, KinematicModel, KinematicsError, Robot, UrdfDocument};
+use proptest::prelude::*;
+
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf");
+
+fn load(file: &str, base: &str, tip: &str, kind: BaseKind) -> Robot {
+    let doc = UrdfDocument::read(format!("{DATA}/{file}")).unwrap();
+    Robot::from_urdf(&doc, base, tip, kind).unwrap()
+}
+
+fn max_fd_error(model: &dyn KinematicModel, q: &[f64]) -> f64 {
+    let mut data = model.new_data();
+    model.compute(q, &mut data).unwrap();
+    let analytic = data.jacobian().clone();
+    let step = 1e-6;
+    let mut moved = vec![0.0; model.nq()];
+    let mut pose = |v: &[f64]| -> Isometry3<f64> {
+        model.integrate(q, v, step, &mut moved).unwrap();
+        model.compute(&moved, &mut data).unwrap();
+        *data.tool()
+    };
+    let mut worst = 0.0f64;
+    for i in 0..model.nv() {
+        let mut v = vec![0.0; model.nv()];
+        v[i] = 1.0;
+        let plus = pose(&v);
+        v[i] = -1.0;
+        let minus = pose(&v);
+        let lin = (plus.translation.vector - minus.translation.vector) / (2.0 * step);
+        let ang = (plus.rotation * minus.rotation.inverse()).scaled_axis() / (2.0 * step);
+        let fd = Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z);
+        worst = worst.max((analytic.column(i) - fd).amax());
+    }
+    worst
+}
+
+#[test]
+fn industrial_arms_load_with_their_joints_and_limits() {
+    let iiwa = load(
+        "kuka_iiwa.urdf",
+        "lbr_iiwa_link_0",
+        "lbr_iiwa_link_7",
+        BaseKind::Fixed,
+    );
+    let names: Vec<String> = (1..=7).map(|i| format!("lbr_iiwa_joint_{i}")).collect();
+    assert_eq!(iiwa.coordinate_names(), names.as_slice());
+    assert!(iiwa.limits().position_upper.iter().all(|x| x.is_finite()));
+
+    let ur5 = load("ur5.urdf", "world", "tool0", BaseKind::Fixed);
+    assert_eq!(
+        ur5.coordinate_names(),
+        [
+            "shoulder_pan_joint",
+            "shoulder_lift_joint",
+            "elbow_joint",
+            "wrist_1_joint",
+            "wrist_2_joint",
+            "wrist_3_joint"
+        ]
+    );
+    // The elbow is limited to +-pi, every other joint to +-2 pi, as in the file.
+    let pi = std::f64::consts::PI;
+    let expected = [2.0 * pi, 2.0 * pi, pi, 2.0 * pi, 2.0 * pi, 2.0 * pi];
+    for (limit, expected) in ur5.limits().position_upper.iter().zip(expected) {
+        assert!((limit - expected).abs() < 1e-9, "{limit} vs {expected}");
+    }
+    assert!((ur5.limits().velocity[0] - 3.15).abs() < 1e-12);
+    // Root link found automatically for a bare URDF.
+    let bare = Robot::from_urdf_file(format!("{DATA}/ur5.urdf"), None, "tool0").unwrap();
+    assert_eq!(bare.nq(), 6);
+}
+
+#[test]
+fn pr2_mobile_manipulator_with_82_links() {
+    let doc = UrdfDocument::read(format!("{DATA}/pr2.urdf")).unwrap();
+    assert!(doc.robot.links.len() >= 80);
+    assert_eq!(doc.root_link().unwrap(), "base_footprint");
+    let pr2 = Robot::from_urdf(
+        &doc,
+        "base_footprint",
+        "r_gripper_tool_frame",
+        BaseKind::Omnidirectional,
+    )
+    .unwrap();
+    assert_eq!(pr2.input_names()[..3], ["vx", "vy", "w"]);
+    assert_eq!(
+        pr2.coordinate_names()[3..],
+        [
+            "torso_lift_joint",
+            "r_shoulder_pan_joint",
+            "r_shoulder_lift_joint",
+            "r_upper_arm_roll_joint",
+            "r_elbow_flex_joint",
+            "r_forearm_roll_joint",
+            "r_wrist_flex_joint",
+            "r_wrist_roll_joint"
+        ]
+    );
+    let limits = pr2.limits();
+    // Continuous joints have no position limits; the prismatic torso has its URDF range.
+    assert!(limits.position_upper[8].is_infinite());
+    assert!((limits.position_upper[3] - 0.31).abs() < 1e-9);
+    // Both arms load from the same document.
+    assert!(
+        Robot::from_urdf(
+            &doc,
+            "base_footprint",
+            "l_gripper_tool_frame",
+            BaseKind::Unicycle
+        )
+        .is_ok()
+    );
+}
+
+#[test]
+fn unexpanded_xacro_is_a_parse_error_naming_the_file() {
+    // husky.urdf as shipped still holds `$(optenv ...)` substitutions that only xacro expands.
+    let err = UrdfDocument::read(format!("{DATA}/husky.urdf")).unwrap_err();
+    assert!(matches!(err, KinematicsError::UrdfParse { .. }));
+    let message = err.to_string();
+    assert!(
+        message.contains("husky.urdf") && message.contains("optenv"),
+        "{message}"
+    );
+}
+
+#[test]
+fn gripper_mimic_joint_on_the_chain_is_refused_with_its_name() {
+    let doc = UrdfDocument::read(format!("{DATA}/pr2.urdf")).unwrap();
+    let mimic = doc.robot.joints.iter().find(|j| j.mimic.is_some()).unwrap();
+    let err =
+        Robot::from_urdf(&doc, "base_footprint", &mimic.child.link, BaseKind::Fixed).unwrap_err();
+    assert!(
+        matches!(err, KinematicsError::UnsupportedJoint { .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("mimic"), "{err}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    #[test]
+    fn real_world_jacobians_match_finite_differences(seed in prop::collection::vec(-2.0..2.0f64, 12)) {
+        let robots = [
+            load("kuka_iiwa.urdf", "lbr_iiwa_link_0", "lbr_iiwa_link_7", BaseKind::Fixed),
+            load("ur5.urdf", "world", "tool0", BaseKind::Unicycle),
+            load("pr2.urdf", "base_footprint", "r_gripper_tool_frame", BaseKind::Omnidirectional),
+        ];
+        for robot in &robots {
+            let q: Vec<f64> = seed.iter().copied().cycle().take(robot.nq()).collect();
+            let error = max_fd_error(robot, &q);
+            prop_assert!(error < 1e-6, "{}: Jacobian differs from finite differences by {error:e}", robot.name());
+        }
+    }
+}
