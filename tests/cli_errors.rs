@@ -358,3 +358,28 @@ fn failure_leaves_existing_output_untouched() {
     assert_eq!(fs::read_to_string(out.join("summary.json")).unwrap(), "old");
     assert_eq!(fs::read_dir(&out).unwrap().count(), 1);
 }
+
+#[test]
+fn tasks_the_robot_cannot_do_are_refused() {
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&[
+            "run",
+            "experiment1.toml",
+            "--set",
+            "task.kind=pose",
+            "--set",
+            "task.gains=[0.9]",
+        ]),
+        &["field `task.kind`", "6 rows", "only 5 inputs"],
+    );
+    case.edit(
+        "experiment1.toml",
+        "[task.trajectory]\nx = \"0.5 + 0.2*t\"\ny = \"0.3*sin(0.4*t)\"\nz = \"0.5 + 0.1*sin(0.4*t)\"",
+        "[[task.trajectory.waypoints]]\nt = 0\nposition = [0.5, 0, 0.5]\nrpy = [0, 0, 0]",
+    );
+    assert_mentions(
+        &case.run_fails(),
+        &["field `task.trajectory`", "only used by pose tasks"],
+    );
+}

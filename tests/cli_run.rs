@@ -1,4 +1,4 @@
-//! `nullspace run`, `inspect` and `check` end to end: files and formats of DESIGN.md section 6.
+//! `nullspace run`, `inspect` and `check` end to end: files and formats of docs/design.md section 6.
 
 use std::fs;
 use std::process::Command;
@@ -70,7 +70,7 @@ fn run_writes_summary_and_trajectory_in_the_documented_format() {
     assert_eq!(summary["plant"], "exact");
     assert_eq!(summary["solver"], "pseudo-inverse");
     assert_eq!(summary["closed_form_share"], 1.0);
-    // The paper's point: the error vanishes; DESIGN.md's: the closed form breaks the q2 limit.
+    // The paper's point: the error vanishes; docs/design.md's: the closed form breaks the q2 limit.
     assert!(summary["tracking_error"]["final"].as_f64().unwrap() < 0.01);
     assert!(
         summary["limits"]["position_violations_by_coordinate"]["q2"]
@@ -227,4 +227,68 @@ fn check_prints_chain_coordinates_inputs_and_limits() {
             "expected {needle:?} in\n{printed}"
         );
     }
+}
+
+#[test]
+fn waypoints_partial_solver_settings_and_link_overrides() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("square.toml");
+    let robot = format!("{ROOT}/robots/akasha/robot.toml");
+    fs::write(
+        &scenario,
+        format!(
+            r#"robot = "{robot}"
+duration = 8.0
+period = 0.05
+plant = "exact"
+[task]
+kind = "position"
+gains = [0.8]
+[[task.trajectory.waypoints]]
+t = 0
+position = [0.6, 0.0, 0.45]
+[[task.trajectory.waypoints]]
+t = 4
+position = [1.2, 0.3, "0.4 + 0.05"]
+[initial]
+q = [0, 0, 0, 0, 0.5, -0.5]
+"#
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    nullspace(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "pseudo_inverse.epsilon=0.02",
+    ]);
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 160);
+    assert_eq!(summary["scenario"], "square");
+    assert!(
+        summary["tracking_error"]["final"].as_f64().unwrap() < 1e-3,
+        "{summary}"
+    );
+
+    // Another chain of the same manifest: stop at the forearm, a 2-joint arm.
+    let printed = nullspace(&[
+        "inspect",
+        "robots/akasha/robot.toml",
+        "--tip",
+        "forearm",
+        "--json",
+    ]);
+    let value: Value = serde_json::from_str(&printed).unwrap();
+    assert_eq!(
+        value["inputs"],
+        serde_json::json!(["u", "w", "q1", "q2", "q3"])
+    );
+    assert!(
+        (value["position"][0].as_f64().unwrap() - 0.4).abs() < 1e-12,
+        "forearm origin at a + l2"
+    );
 }

@@ -28,6 +28,7 @@ pub fn apply(table: &mut Table, assignment: &str) -> Result<(), CliError> {
     let mut current = &mut root;
     let mut walked = String::new();
     for segment in parents {
+        let parent = walked.clone();
         walked = if walked.is_empty() {
             segment.to_string()
         } else {
@@ -41,8 +42,8 @@ pub fn apply(table: &mut Table, assignment: &str) -> Result<(), CliError> {
                 .parse::<usize>()
                 .ok()
                 .and_then(|i| a.get_mut(i))
-                .ok_or_else(|| fail(format!("`{segment}` is not a valid index of `{walked}`")))?,
-            _ => return Err(fail(format!("`{walked}` is a value, not a table"))),
+                .ok_or_else(|| fail(format!("`{segment}` is not a valid index of `{parent}`")))?,
+            _ => return Err(fail(format!("`{parent}` is a value, not a table"))),
         };
     }
     match current {

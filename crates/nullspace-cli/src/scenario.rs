@@ -40,8 +40,10 @@ pub struct ScenarioFile {
     pub description: String,
     /// Robot manifest (`robot.toml`) or bare URDF, relative to the scenario file.
     pub robot: PathBuf,
-    /// Tip link, for a bare URDF robot.
+    /// Tip link: required for a bare URDF robot, replaces the manifest's for a `robot.toml`.
     pub tip_link: Option<String>,
+    /// Base link: default the URDF root for a bare URDF, replaces the manifest's for a `robot.toml`.
+    pub base_link: Option<String>,
     /// Run length in seconds.
     pub duration: f64,
     /// Control period `T0` in seconds.
@@ -180,9 +182,9 @@ pub struct ActuatorSpec {
     pub time_constant: Option<f64>,
 }
 
-/// `[pseudo_inverse]`.
+/// `[pseudo_inverse]`; absent fields keep their defaults.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct PseudoInverseSpec {
     /// Singular value below which damping starts.
     pub epsilon: f64,
@@ -279,7 +281,7 @@ impl Scenario {
         let robot_path = folder.join(&spec.robot);
         let robot = Arc::new(nullspace_kinematics::load_robot(
             &robot_path,
-            None,
+            spec.base_link.as_deref(),
             spec.tip_link.as_deref(),
         )?);
         let q0 = initial_state(path, &spec, robot.as_ref())?;
@@ -309,6 +311,20 @@ impl Scenario {
                 ));
             }
         };
+        if kind.rows() > model.nv() {
+            return Err(CliError::field(
+                path,
+                "task.kind",
+                format!(
+                    "a {} task has {} rows but robot `{}` has only {} inputs ({}): it cannot be tracked",
+                    kind.name(),
+                    kind.rows(),
+                    model.name(),
+                    model.nv(),
+                    model.input_names().join(", ")
+                ),
+            ));
+        }
         let task = Task::new(kind, &spec.task.gains)
             .map_err(|e| CliError::field(path, "task.gains", e))?;
         let solver = self.solver()?;
@@ -443,6 +459,13 @@ impl Scenario {
                     "a pose task needs `rpy` on every waypoint",
                 ));
             }
+            if kind == TaskKind::Position && trajectory.has_orientation() {
+                return Err(CliError::field(
+                    path,
+                    field,
+                    "waypoint `rpy` is only used by pose tasks (task.kind = \"pose\")",
+                ));
+            }
             return Ok(Box::new(trajectory));
         }
         let axis = |name: &str, value: &Option<Scalar>| -> Result<String, CliError> {
@@ -469,8 +492,6 @@ impl Scenario {
             position[1].as_str(),
             position[2].as_str(),
         ];
-        let named =
-            |e: ControlError, prefix: &str| CliError::field(path, format!("{field}.{prefix}"), e);
         match kind {
             TaskKind::Position => {
                 if spec.roll.is_some() || spec.pitch.is_some() || spec.yaw.is_some() {
@@ -481,7 +502,7 @@ impl Scenario {
                     ));
                 }
                 Ok(Box::new(
-                    ExpressionTrajectory::position(position).map_err(|e| named(e, "xyz"))?,
+                    ExpressionTrajectory::position(position).map_err(control)?,
                 ))
             }
             TaskKind::Pose => {
@@ -492,7 +513,7 @@ impl Scenario {
                 ];
                 let rpy = [rpy[0].as_str(), rpy[1].as_str(), rpy[2].as_str()];
                 Ok(Box::new(
-                    ExpressionTrajectory::pose(position, rpy).map_err(|e| named(e, "rpy"))?,
+                    ExpressionTrajectory::pose(position, rpy).map_err(control)?,
                 ))
             }
         }

@@ -1,4 +1,4 @@
-//! The tracking controller: one control step is the data path of DESIGN.md section 3.
+//! The tracking controller: one control step is the data path of docs/design.md section 3.
 
 use std::sync::Arc;
 

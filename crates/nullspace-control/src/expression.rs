@@ -10,6 +10,7 @@ use crate::ControlError;
 #[derive(Debug, Clone)]
 pub struct TimeExpression {
     source: String,
+    field: String,
     expression: FlatEx<f64>,
     roles: [Role; 3],
     arity: usize,
@@ -52,6 +53,7 @@ impl TimeExpression {
         }
         Ok(TimeExpression {
             source: source.to_string(),
+            field: field.to_string(),
             arity: names.len(),
             expression,
             roles,
@@ -80,8 +82,8 @@ impl TimeExpression {
         self.expression
             .eval(&values[..self.arity])
             .map_err(|e| ControlError::Expression {
-                axis: self.source.clone(),
-                message: e.to_string(),
+                axis: self.field.clone(),
+                message: format!("cannot evaluate `{}` at t = {t}: {e}", self.source),
             })
     }
 }

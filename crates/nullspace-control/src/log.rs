@@ -1,4 +1,4 @@
-//! Per-step logs of a simulation and their CSV form (DESIGN.md section 6).
+//! Per-step logs of a simulation and their CSV form (docs/design.md section 6).
 
 use std::io::{self, Write};
 

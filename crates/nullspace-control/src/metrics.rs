@@ -1,4 +1,4 @@
-//! The figures of `summary.json` (DESIGN.md section 6), computed from a log.
+//! The figures of `summary.json` (docs/design.md section 6), computed from a log.
 
 use std::collections::BTreeMap;
 
@@ -19,8 +19,8 @@ pub struct ErrorStats {
     pub rms: f64,
     /// Value at the last step.
     pub r#final: f64,
-    /// Largest value from `settle_time` on.
-    pub max_after_settling: f64,
+    /// Largest value from `settle_time` on (`null` when the run ends before it).
+    pub max_after_settling: Option<f64>,
     /// Time (s) by which the designed error decay `w^k` has fallen to 1e-3 (`k = ln 1e-3 / ln w_max`).
     pub settle_time: f64,
 }
@@ -89,6 +89,10 @@ pub struct Metrics {
     pub closed_form_share: f64,
     /// Steps on which the solver damped a near-singular task.
     pub damped_steps: usize,
+    /// Steps on which the solver's answer broke the step's velocity bounds (which combine the
+    /// velocity limits and the position limits over one period); the closed form reports
+    /// these, it does not clamp.
+    pub bound_violation_steps: usize,
 }
 
 impl Metrics {
@@ -112,6 +116,11 @@ impl Metrics {
             solve_time_us: timing(&log.solve_us),
             closed_form_share: share(&log.closed_form),
             damped_steps: log.damping.iter().filter(|&&d| d > 0.0).count(),
+            bound_violation_steps: log
+                .solver_bound_violations
+                .iter()
+                .filter(|&&n| n > 0)
+                .count(),
         }
     }
 }
@@ -122,11 +131,8 @@ fn error_stats(values: &[f64], settle_steps: usize, settle_time: f64) -> ErrorSt
         max: values.iter().copied().fold(0.0, f64::max),
         rms: (values.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
         r#final: values.last().copied().unwrap_or(0.0),
-        max_after_settling: values
-            .iter()
-            .skip(settle_steps)
-            .copied()
-            .fold(0.0, f64::max),
+        max_after_settling: (values.len() > settle_steps)
+            .then(|| values[settle_steps..].iter().copied().fold(0.0, f64::max)),
         settle_time,
     }
 }

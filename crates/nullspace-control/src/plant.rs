@@ -5,7 +5,7 @@ use nullspace_kinematics::{KinematicModel, KinematicsData};
 
 use crate::ControlError;
 
-/// The plant models of DESIGN.md section 2.
+/// The plant models of docs/design.md section 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlantKind {
     /// The paper's design model: the output advances by eq. 3, `h(k+1) = h(k) + T0 J(q(k)) v(k)`

@@ -1,4 +1,4 @@
-//! The tracking task and its discrete law (paper eq. 4-5, DESIGN.md section 4).
+//! The tracking task and its discrete law (paper eq. 4-5, docs/design.md section 4).
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 

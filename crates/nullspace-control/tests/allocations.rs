@@ -1,4 +1,4 @@
-//! The control step allocates nothing after construction (DESIGN.md section 7).
+//! The control step allocates nothing after construction (docs/design.md section 7).
 //!
 //! A counting global allocator wraps the system one; this file is its own test binary, so no
 //! other test shares the counter. Only allocations made by this thread are counted.

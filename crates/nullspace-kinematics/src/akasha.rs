@@ -1,6 +1,6 @@
 //! AKASHA, the paper's robot, as a closed-form model.
 //!
-//! The paper gives no dimensions; these are the project's assumed values (DESIGN.md section 5):
+//! The paper gives no dimensions; these are the project's assumed values (docs/design.md section 5):
 //! a unicycle platform whose reference point is the middle of the wheel axle, an arm base
 //! `a = 0.20 m` ahead of it at height `h = 0.20 m`, `q1` yaw, `q2` shoulder pitch from the
 //! horizontal (up positive) `l1 = 0.10 m` above the arm base, `q3` elbow, `l2 = l3 = 0.20 m`.
@@ -60,7 +60,7 @@ impl Default for AkashaModel {
 }
 
 impl AkashaModel {
-    /// AKASHA with the given dimensions and the assumed limits of DESIGN.md section 5.
+    /// AKASHA with the given dimensions and the assumed limits of docs/design.md section 5.
     pub fn new(dims: AkashaDimensions) -> Self {
         let names = |list: &[&str]| list.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let inf = f64::INFINITY;

@@ -29,7 +29,8 @@ pub use robot::Robot;
 pub use urdf::UrdfDocument;
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
-/// `base_link` or the root to `tip_link`, which a bare URDF requires).
+/// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given
+/// links replace the manifest's own.
 pub fn load_robot(
     path: impl AsRef<std::path::Path>,
     base_link: Option<&str>,
@@ -45,6 +46,6 @@ pub fn load_robot(
         })?;
         Robot::from_urdf_file(path, base_link, tip)
     } else {
-        Robot::from_manifest(path)
+        Robot::from_manifest_with(path, base_link, tip_link)
     }
 }

@@ -79,8 +79,24 @@ impl Robot {
 
     /// Loads a robot from its manifest (`robot.toml`) and the URDF it names.
     pub fn from_manifest(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
+        Robot::from_manifest_with(path, None, None)
+    }
+
+    /// Loads a robot from its manifest, with the base and tip links optionally replaced (to
+    /// control another chain of the same robot, e.g. the other arm).
+    pub fn from_manifest_with(
+        path: impl AsRef<Path>,
+        base_link: Option<&str>,
+        tip_link: Option<&str>,
+    ) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
-        let manifest = RobotManifest::read(path)?;
+        let mut manifest = RobotManifest::read(path)?;
+        if let Some(tip) = tip_link {
+            manifest.tip_link = tip.to_string();
+        }
+        if let Some(base) = base_link {
+            manifest.base.link = Some(base.to_string());
+        }
         let doc = UrdfDocument::read(&manifest.urdf)?;
         let base_link = match &manifest.base.link {
             Some(link) => link.clone(),

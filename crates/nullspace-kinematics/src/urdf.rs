@@ -178,19 +178,23 @@ impl UrdfDocument {
         for value in axis.iter() {
             self.finite(joint, "axis xyz", *value)?;
         }
-        Unit::try_new(axis, 1e-12).ok_or_else(|| KinematicsError::InvalidValue {
-            context: self.joint_context(joint),
-            field: "axis xyz".into(),
-            value: axis.norm(),
-            expected: "a non-zero axis",
-        })
+        Unit::try_new(axis, 1e-12)
+            .ok_or_else(|| self.invalid(joint, "axis xyz", axis.norm(), "a non-zero axis"))
     }
 
     fn limits(&self, joint: &urdf_rs::Joint) -> Result<(f64, f64, f64), KinematicsError> {
         let limit = &joint.limit;
         let velocity = self.not_nan(joint, "limit velocity", limit.velocity)?;
-        // URDF says a velocity limit of 0 cannot mean a blocked joint on a moving chain: it is
-        // the value urdf-rs reports for an omitted <limit>, so it means "not limited".
+        if velocity < 0.0 {
+            return Err(self.invalid(
+                joint,
+                "limit velocity",
+                velocity,
+                "a non-negative velocity limit",
+            ));
+        }
+        // urdf-rs reports an omitted <limit> as 0 (or infinity in URDF 1.2); neither can mean a
+        // blocked joint on a chain we control: both mean "not limited".
         let max_velocity = if velocity > 0.0 {
             velocity
         } else {
@@ -198,11 +202,33 @@ impl UrdfDocument {
         };
         let lower = self.not_nan(joint, "limit lower", limit.lower)?;
         let upper = self.not_nan(joint, "limit upper", limit.upper)?;
-        let unlimited = joint.joint_type == urdf_rs::JointType::Continuous || lower >= upper;
-        if unlimited {
-            Ok((f64::NEG_INFINITY, f64::INFINITY, max_velocity))
-        } else {
-            Ok((lower, upper, max_velocity))
+        if joint.joint_type == urdf_rs::JointType::Continuous || (lower == 0.0 && upper == 0.0) {
+            // Continuous joints have no range; 0..0 is what an omitted <limit> parses to.
+            return Ok((f64::NEG_INFINITY, f64::INFINITY, max_velocity));
+        }
+        if lower > upper {
+            return Err(self.invalid(
+                joint,
+                "limit lower",
+                lower,
+                "a lower limit not above the upper limit",
+            ));
+        }
+        Ok((lower, upper, max_velocity))
+    }
+
+    fn invalid(
+        &self,
+        joint: &urdf_rs::Joint,
+        field: &str,
+        value: f64,
+        expected: &'static str,
+    ) -> KinematicsError {
+        KinematicsError::InvalidValue {
+            context: self.joint_context(joint),
+            field: field.into(),
+            value,
+            expected,
         }
     }
 
@@ -215,12 +241,7 @@ impl UrdfDocument {
         if value.is_finite() {
             Ok(value)
         } else {
-            Err(KinematicsError::InvalidValue {
-                context: self.joint_context(joint),
-                field: field.into(),
-                value,
-                expected: "a finite number",
-            })
+            Err(self.invalid(joint, field, value, "a finite number"))
         }
     }
 
@@ -231,12 +252,7 @@ impl UrdfDocument {
         value: f64,
     ) -> Result<f64, KinematicsError> {
         if value.is_nan() {
-            Err(KinematicsError::InvalidValue {
-                context: self.joint_context(joint),
-                field: field.into(),
-                value,
-                expected: "a number",
-            })
+            Err(self.invalid(joint, field, value, "a number"))
         } else {
             Ok(value)
         }

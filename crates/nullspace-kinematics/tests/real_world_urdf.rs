@@ -158,3 +158,66 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn urdf_limits_are_read_strictly() {
+    let urdf = |limit: &str, kind: &str| {
+        format!(
+            r#"<robot name="r"><link name="a"/><link name="b"/>
+            <joint name="j" type="{kind}"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>{limit}</joint></robot>"#
+        )
+    };
+    let chain = |text: String| UrdfDocument::parse(&text, "r.urdf").and_then(|d| d.chain("a", "b"));
+    let j = chain(urdf(
+        r#"<limit lower="-1" upper="2" velocity="3" effort="1"/>"#,
+        "revolute",
+    ))
+    .unwrap();
+    assert_eq!(
+        (
+            j.joints[0].lower,
+            j.joints[0].upper,
+            j.joints[0].max_velocity
+        ),
+        (-1.0, 2.0, 3.0)
+    );
+    // An omitted <limit> means unlimited, as does a continuous joint.
+    let j = chain(urdf("", "revolute")).unwrap();
+    assert!(j.joints[0].lower.is_infinite() && j.joints[0].max_velocity.is_infinite());
+    let j = chain(urdf(
+        r#"<limit lower="-1" upper="1" velocity="2" effort="1"/>"#,
+        "continuous",
+    ))
+    .unwrap();
+    assert!(j.joints[0].upper.is_infinite());
+    // A locked joint keeps its zero-width range.
+    let j = chain(urdf(
+        r#"<limit lower="0.5" upper="0.5" velocity="1" effort="1"/>"#,
+        "prismatic",
+    ))
+    .unwrap();
+    assert_eq!((j.joints[0].lower, j.joints[0].upper), (0.5, 0.5));
+    for (limit, field) in [
+        (
+            r#"<limit lower="1" upper="-1" velocity="1" effort="1"/>"#,
+            "limit lower",
+        ),
+        (
+            r#"<limit lower="-1" upper="1" velocity="-2" effort="1"/>"#,
+            "limit velocity",
+        ),
+    ] {
+        let err = chain(urdf(limit, "revolute")).unwrap_err().to_string();
+        assert!(
+            err.contains("r.urdf") && err.contains("joint `j`") && err.contains(field),
+            "{err}"
+        );
+    }
+    let err = chain(urdf("", "revolute").replace(r#"xyz="0 0 1""#, r#"xyz="0 0 0""#))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("axis xyz") && err.contains("non-zero"),
+        "{err}"
+    );
+}

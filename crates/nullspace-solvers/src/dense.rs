@@ -95,17 +95,18 @@ pub(crate) fn weighted_gram(
     gram: &mut DMatrix<f64>,
 ) {
     let m = jacobian.nrows();
-    gram.fill(0.0);
+    let g = gram.as_mut_slice();
+    g.fill(0.0);
     if m == 0 {
         return;
     }
-    let g = gram.as_mut_slice();
     for (j, column) in jacobian.as_slice().chunks_exact(m).enumerate() {
-        let inverse_weight = weights.map_or(1.0, |w| 1.0 / w[j]);
-        for (i, &jij) in column.iter().enumerate() {
-            let scaled = jij * inverse_weight;
-            for (k, &jkj) in column.iter().enumerate().take(i + 1) {
-                g[i + k * m] += scaled * jkj;
+        let inverse_weight = weights.map_or(1.0, |w| 1.0 / w.as_slice()[j]);
+        // Lower triangle, column k of G: G[i, k] += J[i, j] J[k, j] / w_j for i >= k.
+        for (k, g_column) in g.chunks_exact_mut(m).enumerate() {
+            let scaled = column[k] * inverse_weight;
+            for (gik, &jij) in g_column[k..].iter_mut().zip(&column[k..]) {
+                *gik += scaled * jij;
             }
         }
     }

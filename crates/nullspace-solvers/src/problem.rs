@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::SolverError;
 
-/// One step's redundancy-resolution problem (DESIGN.md section 4):
+/// One step's redundancy-resolution problem (docs/design.md section 4):
 ///
 /// ```text
 /// minimise  1/2 (v - v0)^T M (v - v0)   subject to   J v = b,   lo <= v <= hi,   G v <= h
@@ -118,12 +118,41 @@ impl VelocityProblem {
             self.constraint_matrix.as_slice(),
         )?;
         finite("constraint bound h", self.constraint_bound.as_slice())?;
-        for (index, &w) in self.weights.iter().enumerate() {
-            if !(w > 0.0 && w.is_finite()) {
-                return Err(SolverError::InvalidWeight { index, value: w });
-            }
+        let weights_ok = self
+            .weights
+            .as_slice()
+            .iter()
+            .fold(true, |ok, &w| ok & (w > 0.0) & w.is_finite());
+        if let Some(index) = (!weights_ok)
+            .then(|| {
+                self.weights
+                    .as_slice()
+                    .iter()
+                    .position(|&w| !(w > 0.0 && w.is_finite()))
+            })
+            .flatten()
+        {
+            return Err(SolverError::InvalidWeight {
+                index,
+                value: self.weights[index],
+            });
         }
-        for (index, (&lower, &upper)) in self.lower.iter().zip(self.upper.iter()).enumerate() {
+        let bounds_ok = self
+            .lower
+            .as_slice()
+            .iter()
+            .zip(self.upper.as_slice().iter())
+            .fold(true, |ok, (&lo, &hi)| ok & (lo <= hi));
+        if bounds_ok {
+            return Ok(());
+        }
+        for (index, (&lower, &upper)) in self
+            .lower
+            .as_slice()
+            .iter()
+            .zip(self.upper.as_slice().iter())
+            .enumerate()
+        {
             if lower.is_nan() || upper.is_nan() || lower > upper {
                 return Err(SolverError::CrossedBounds {
                     index,
@@ -137,6 +166,10 @@ impl VelocityProblem {
 }
 
 fn finite(what: &'static str, values: &[f64]) -> Result<(), SolverError> {
+    // Branch-free scan for the common, valid case; the position is looked up only on failure.
+    if values.iter().fold(true, |ok, x| ok & x.is_finite()) {
+        return Ok(());
+    }
     match values.iter().position(|x| !x.is_finite()) {
         Some(index) => Err(SolverError::NonFinite {
             what,

@@ -176,7 +176,7 @@ impl RedundancySolver for PseudoInverse {
         let columns = || jacobian.as_slice().chunks_exact(m.max(1)).take(n);
         let y = self.task_rhs.as_mut_slice();
         y.copy_from_slice(problem.task_velocity.as_slice());
-        for (column, &v0) in columns().zip(problem.preferred.iter()) {
+        for (column, &v0) in columns().zip(problem.preferred.as_slice().iter()) {
             y.iter_mut()
                 .zip(column)
                 .for_each(|(yi, &jij)| *yi -= jij * v0);
@@ -185,10 +185,15 @@ impl RedundancySolver for PseudoInverse {
         let y = self.task_rhs.as_slice();
         let r = self.residual.as_mut_slice();
         r.iter_mut()
-            .zip(problem.task_velocity.iter())
+            .zip(problem.task_velocity.as_slice().iter())
             .for_each(|(ri, &bi)| *ri = -bi);
         v.copy_from(&problem.preferred);
-        for ((vj, column), &weight) in v.iter_mut().zip(columns()).zip(problem.weights.iter()) {
+        for ((vj, column), &weight) in v
+            .as_mut_slice()
+            .iter_mut()
+            .zip(columns())
+            .zip(problem.weights.as_slice().iter())
+        {
             let projected: f64 = column.iter().zip(y).map(|(&jij, &yi)| jij * yi).sum();
             *vj += projected / weight;
             r.iter_mut()
@@ -228,9 +233,10 @@ pub fn bound_violations(
     violated.clear();
     let mut worst = 0.0f64;
     for (i, ((&vi, &lo), &hi)) in v
+        .as_slice()
         .iter()
-        .zip(problem.lower.iter())
-        .zip(problem.upper.iter())
+        .zip(problem.lower.as_slice().iter())
+        .zip(problem.upper.as_slice().iter())
         .enumerate()
     {
         let excess = (lo - vi).max(vi - hi);

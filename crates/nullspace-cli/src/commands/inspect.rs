@@ -44,7 +44,7 @@ pub fn parse_configuration(robot: &Robot, q: Option<&str>) -> Result<Vec<f64>, C
         .collect()
 }
 
-/// `nullspace inspect ... --json`: the JSON object of DESIGN.md section 6.
+/// `nullspace inspect ... --json`: the JSON object of docs/design.md section 6.
 pub fn inspect_json(robot: &Robot, q: &[f64]) -> Result<serde_json::Value, CliError> {
     let mut data = robot.new_data();
     robot.compute(q, &mut data)?;
@@ -119,6 +119,14 @@ pub fn check_text(robot: &Robot) -> String {
     );
     let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
     let _ = writeln!(out, "chain  {} moving joints", chain.joints.len());
+    let width = robot
+        .coordinate_names()
+        .iter()
+        .chain(robot.input_names())
+        .map(|n| n.len())
+        .max()
+        .unwrap_or(0)
+        .max(8);
     for joint in &chain.joints {
         let kind = match joint.kind {
             JointKind::Revolute => "revolute",
@@ -128,7 +136,7 @@ pub fn check_text(robot: &Robot) -> String {
         let a = joint.axis;
         let _ = writeln!(
             out,
-            "  {:<14} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
+            "  {:<width$} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
             joint.name, kind, t.x, t.y, t.z, a.x, a.y, a.z
         );
     }
@@ -137,7 +145,7 @@ pub fn check_text(robot: &Robot) -> String {
     for (i, name) in robot.coordinate_names().iter().enumerate() {
         let _ = writeln!(
             out,
-            "  {:<14} [{}, {}]",
+            "  {:<width$} [{}, {}]",
             name,
             fmt_limit(limits.position_lower[i]),
             fmt_limit(limits.position_upper[i])
@@ -147,7 +155,7 @@ pub fn check_text(robot: &Robot) -> String {
     for (i, name) in robot.input_names().iter().enumerate() {
         let _ = writeln!(
             out,
-            "  {:<14} |v| <= {}",
+            "  {:<width$} |v| <= {}",
             name,
             fmt_limit(limits.velocity[i])
         );

@@ -42,7 +42,7 @@ pub struct Summary {
     /// Control period.
     #[serde(rename = "T0")]
     pub period: f64,
-    /// Duration in seconds.
+    /// Simulated duration in seconds (`steps * T0`).
     pub duration: f64,
     /// Control periods simulated.
     pub steps: usize,
@@ -90,7 +90,7 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
         plant: scenario.plant.name().to_string(),
         task: task.kind().name().to_string(),
         period: scenario.spec.period,
-        duration: scenario.spec.duration,
+        duration: steps as f64 * scenario.spec.period,
         steps,
         metrics,
     };
@@ -123,6 +123,16 @@ pub fn run(options: &RunOptions) -> Result<String, CliError> {
     Ok(text)
 }
 
+fn settled(stats: &nullspace_control::ErrorStats, unit: &str) -> String {
+    match stats.max_after_settling {
+        Some(max) => format!("max after {:.1} s {max:.6} {unit}", stats.settle_time),
+        None => format!(
+            "(run shorter than the {:.1} s settling time)",
+            stats.settle_time
+        ),
+    }
+}
+
 /// The short summary printed by `run`.
 pub fn human_summary(s: &Summary) -> String {
     let m = &s.metrics;
@@ -141,13 +151,19 @@ pub fn human_summary(s: &Summary) -> String {
         s.scenario, s.robot, s.solver, s.plant, s.task, s.period, s.steps, s.duration
     );
     out += &format!(
-        "  tracking error   max {:.4} m   rms {:.4} m   final {:.6} m   max after {:.1} s {:.6} m\n",
-        e.max, e.rms, e.r#final, e.settle_time, e.max_after_settling
+        "  tracking error   max {:.4} m   rms {:.4} m   final {:.6} m   {}\n",
+        e.max,
+        e.rms,
+        e.r#final,
+        settled(e, "m")
     );
     if let Some(o) = &m.orientation_error {
         out += &format!(
-            "  orientation err  max {:.4} rad   rms {:.4} rad   final {:.6} rad   max after {:.1} s {:.6} rad\n",
-            o.max, o.rms, o.r#final, o.settle_time, o.max_after_settling
+            "  orientation err  max {:.4} rad   rms {:.4} rad   final {:.6} rad   {}\n",
+            o.max,
+            o.rms,
+            o.r#final,
+            settled(o, "rad")
         );
     }
     out += &format!(
@@ -167,12 +183,14 @@ pub fn human_summary(s: &Summary) -> String {
         m.manipulability.min, m.manipulability.mean
     );
     out += &format!(
-        "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us   closed form {:.0}% of steps, damped {}\n",
-        m.solve_time_us.median,
-        m.solve_time_us.p99,
-        m.solve_time_us.max,
+        "  solver           closed form on {:.0}% of steps, damped on {}, step bounds broken on {}\n",
         100.0 * m.closed_form_share,
-        m.damped_steps
+        m.damped_steps,
+        m.bound_violation_steps
+    );
+    out += &format!(
+        "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us\n",
+        m.solve_time_us.median, m.solve_time_us.p99, m.solve_time_us.max
     );
     out
 }
