@@ -32,6 +32,8 @@
 //! assert!(log.position_error(log.rows() - 1) < 0.01);
 //! ```
 
+#![warn(missing_docs)]
+
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;

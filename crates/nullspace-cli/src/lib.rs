@@ -1,6 +1,8 @@
 //! The `nullspace` command line as a library: argument parsing and the subcommands, so that
 //! tests and other tools can call them without spawning a process.
 
+#![warn(missing_docs)]
+
 pub mod commands;
 mod error;
 pub mod output;

@@ -8,6 +8,8 @@
 //! * [`Plant`] — `design` (the paper's model, eq. 3), `euler`, `exact` (zero-order hold).
 //! * [`Simulation`] — runs them together into a [`SimulationLog`]; [`Metrics`] summarise it.
 
+#![warn(missing_docs)]
+
 mod controller;
 mod error;
 mod expression;

@@ -10,6 +10,8 @@
 //! Coordinates `q` are the base pose then the arm joints; inputs `v` are the base velocity
 //! inputs then the joint rates; `q_dot = S(q) v` and the Jacobian is always with respect to `v`.
 
+#![warn(missing_docs)]
+
 mod akasha;
 mod base;
 mod chain;

@@ -4,6 +4,8 @@
 //! Each objective is one small type implementing [`Objective`]; the controller sums their
 //! outputs with scalar weights, `v0 = sum_i H_i objective_i(q)`.
 
+#![warn(missing_docs)]
+
 mod posture;
 
 pub use posture::{Posture, PostureTarget};

@@ -4,6 +4,8 @@
 //! `v0`, input weights, bounds and inequality rows; a [`RedundancySolver`] turns it into the
 //! command `v`. [`PseudoInverse`] is the paper's closed form (eq. 7) with weights and damping.
 
+#![warn(missing_docs)]
+
 mod dense;
 mod error;
 mod problem;
