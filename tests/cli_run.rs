@@ -82,7 +82,7 @@ fn run_writes_summary_and_trajectory_in_the_documented_format() {
     let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let expected = "t,q.x,q.y,q.psi,q.q1,q.q2,q.q3,v.u,v.w,v.q1,v.q2,v.q3,h.x,h.y,h.z,hd.x,hd.y,hd.z,e.x,e.y,e.z,manipulability,solve_us";
+    let expected = "t,q.x,q.y,q.psi,q.q1,q.q2,q.q3,v.u,v.w,v.q1,v.q2,v.q3,h.x,h.y,h.z,hd.x,hd.y,hd.z,e.x,e.y,e.z,manipulability,solve_us,slack,closed_form,fallback";
     assert_eq!(header.join(","), expected);
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())

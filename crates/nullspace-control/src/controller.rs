@@ -5,9 +5,13 @@ use std::sync::Arc;
 use nalgebra::{DVector, Isometry3, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 use nullspace_objectives::{Objective, ObjectiveContext};
-use nullspace_solvers::{RedundancySolver, SolveReport, VelocityProblem};
+use nullspace_solvers::{
+    PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
+    VelocityProblem,
+};
 
-use crate::{ControlError, Task};
+use crate::bounds::scale_into_bounds;
+use crate::{ControlError, StepBounds, Task};
 
 /// What one step produced, besides the command itself ([`TrackingController::command`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +20,8 @@ pub struct StepOutcome {
     pub report: SolveReport,
     /// Task error `e(k) = h_d(k) - h(k)` (orientation rows zero for position tasks).
     pub error: Vector6<f64>,
+    /// Why the solver failed, when the command is the safe fallback instead of its answer.
+    pub failure: Option<QpFailure>,
 }
 
 /// An objective with its weight `H_i` in `v0 = sum_i H_i objective_i`.
@@ -50,8 +56,9 @@ pub struct TrackingController {
     model: Arc<dyn KinematicModel>,
     task: Task,
     period: f64,
-    position_limit_gain: f64,
+    bounds: StepBounds,
     solver: Box<dyn RedundancySolver>,
+    fallback: PseudoInverse,
     objectives: Vec<WeightedObjective>,
     data: KinematicsData,
     problem: VelocityProblem,
@@ -79,8 +86,9 @@ impl TrackingController {
             model,
             task,
             period,
-            position_limit_gain: 1.0,
+            bounds: StepBounds::default(),
             solver,
+            fallback: PseudoInverse::default(),
             objectives: Vec::new(),
         })
     }
@@ -133,7 +141,28 @@ impl TrackingController {
                 expected: "it must lie in (0, 1]",
             });
         }
-        self.position_limit_gain = gain;
+        self.bounds.position_gain = gain;
+        Ok(())
+    }
+
+    /// Sets acceleration limits `|v_i(k) - v_i(k-1)| <= amax_i T0` (one per input; `inf` for
+    /// none), for drives that cannot jump. The command before the first step is zero.
+    pub fn set_acceleration_limits(&mut self, limits: &[f64]) -> Result<(), ControlError> {
+        if limits.len() != self.model.nv() {
+            return Err(ControlError::InvalidParameter {
+                field: "acceleration limits (count)",
+                value: limits.len() as f64,
+                expected: "one limit per input",
+            });
+        }
+        if let Some(&a) = limits.iter().find(|a| a.is_nan() || **a <= 0.0) {
+            return Err(ControlError::InvalidParameter {
+                field: "acceleration limit",
+                value: a,
+                expected: "limits must be positive (or inf)",
+            });
+        }
+        self.bounds.acceleration = Some(DVector::from_column_slice(limits));
         Ok(())
     }
 
@@ -213,37 +242,32 @@ impl TrackingController {
                 .axpy(entry.weight, &self.objective_velocity, 1.0);
         }
 
-        self.write_bounds(q);
-        let report = self.solver.solve(&self.problem, &mut self.command)?;
+        // The previous command is still in `self.command`: acceleration bounds start from it.
+        self.bounds.write(
+            model,
+            q,
+            &self.command,
+            self.period,
+            &mut self.problem.lower,
+            &mut self.problem.upper,
+        );
+        let (report, failure) = match self.solver.solve(&self.problem, &mut self.command) {
+            Ok(report) => (report, None),
+            Err(SolverError::QpFailed { status, iterations }) => {
+                // Safe command: the closed form scaled into the bounds.
+                let mut report = self.fallback.solve(&self.problem, &mut self.command)?;
+                scale_into_bounds(&mut self.command, &self.problem.lower, &self.problem.upper);
+                report.status = SolveStatus::Fallback;
+                report.closed_form = false;
+                report.iterations = iterations;
+                (report, Some(status))
+            }
+            Err(other) => return Err(other.into()),
+        };
         Ok(StepOutcome {
             report,
             error: self.task.error(desired_now, &actual),
+            failure,
         })
-    }
-
-    /// Velocity bounds from input limits and from position limits over one period.
-    fn write_bounds(&mut self, q: &[f64]) {
-        let model = self.model.as_ref();
-        let limits = model.limits();
-        let kind = model.base_kind();
-        let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
-        let g_over_t = self.position_limit_gain / self.period;
-        for i in 0..model.nv() {
-            let vmax = limits.velocity[i];
-            let (mut lo, mut hi) = (-vmax, vmax);
-            if i >= nvb {
-                let c = nqb + i - nvb;
-                // A joint already outside its range gets a bound that pushes it back inside,
-                // never a crossed (infeasible) pair.
-                lo = lo
-                    .max(g_over_t * (limits.position_lower[c] - q[c]))
-                    .min(vmax);
-                hi = hi
-                    .min(g_over_t * (limits.position_upper[c] - q[c]))
-                    .max(-vmax);
-            }
-            self.problem.lower[i] = lo;
-            self.problem.upper[i] = hi;
-        }
     }
 }

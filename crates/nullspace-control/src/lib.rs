@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+mod bounds;
 mod controller;
 mod error;
 mod expression;
@@ -20,11 +21,14 @@ mod simulation;
 mod task;
 mod trajectory;
 
+pub use bounds::{StepBounds, scale_into_bounds};
 pub use controller::{StepOutcome, TrackingController};
 pub use error::ControlError;
 pub use expression::{TimeExpression, evaluate_constant};
 pub use log::{SimulationLog, StepRecord};
-pub use metrics::{Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Timing};
+pub use metrics::{
+    Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation, Timing,
+};
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::Simulation;
 pub use task::{Task, TaskKind};

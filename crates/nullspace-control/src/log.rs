@@ -40,6 +40,10 @@ pub struct SimulationLog {
     pub damping: Vec<f64>,
     /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
     pub solver_bound_violations: Vec<u32>,
+    /// Norm of the task slack: how far the QP relaxed `J v = b` because the bounds forbid it.
+    pub slack: Vec<f64>,
+    /// Whether the solver failed and the command is the safe fallback.
+    pub fallback: Vec<bool>,
 }
 
 /// The facts of one step besides `q(k)` and `v(k)`, as [`SimulationLog::push`] records them.
@@ -78,6 +82,8 @@ impl SimulationLog {
             closed_form: Vec::with_capacity(rows),
             damping: Vec::with_capacity(rows),
             solver_bound_violations: Vec::with_capacity(rows),
+            slack: Vec::with_capacity(rows),
+            fallback: Vec::with_capacity(rows),
         }
     }
 
@@ -96,6 +102,8 @@ impl SimulationLog {
         self.damping.push(report.damping);
         self.solver_bound_violations
             .push(report.bound_violations as u32);
+        self.slack.push(report.slack_norm);
+        self.fallback.push(record.outcome.failure.is_some());
     }
 
     /// Number of rows.
@@ -128,7 +136,8 @@ impl SimulationLog {
     }
 
     /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
-    /// for pose tasks), `manipulability`, `solve_us`; values in Rust's shortest round-trip form.
+    /// for pose tasks), `manipulability`, `solve_us`, `slack`, `closed_form` and `fallback` (0/1);
+    /// values in Rust's shortest round-trip form.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
         header.extend(self.coordinate_names.iter().map(|n| format!("q.{n}")));
@@ -140,8 +149,15 @@ impl SimulationLog {
         if pose {
             header.extend(["e.rx", "e.ry", "e.rz"].iter().map(|s| s.to_string()));
         }
-        header.push("manipulability".into());
-        header.push("solve_us".into());
+        for column in [
+            "manipulability",
+            "solve_us",
+            "slack",
+            "closed_form",
+            "fallback",
+        ] {
+            header.push(column.into());
+        }
         writeln!(out, "{}", header.join(","))?;
         let mut line = String::new();
         for k in 0..self.rows() {
@@ -166,6 +182,9 @@ impl SimulationLog {
             }
             put(self.manipulability[k]);
             put(self.solve_us[k]);
+            put(self.slack[k]);
+            put(f64::from(u8::from(self.closed_form[k])));
+            put(f64::from(u8::from(self.fallback[k])));
             writeln!(out, "{line}")?;
         }
         Ok(())

@@ -93,6 +93,19 @@ pub struct Metrics {
     /// velocity limits and the position limits over one period); the closed form reports
     /// these, it does not clamp.
     pub bound_violation_steps: usize,
+    /// Steps on which the solver failed and the safe fallback command was sent.
+    pub fallback_steps: usize,
+    /// How much the QP relaxed the task because the bounds made it impossible.
+    pub task_relaxation: Relaxation,
+}
+
+/// Task relaxation through the QP slack.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Relaxation {
+    /// Steps with a slack norm above 1e-6 (task velocity not met).
+    pub steps: usize,
+    /// Largest slack norm (task-velocity units, m/s for position rows).
+    pub max_slack: f64,
 }
 
 impl Metrics {
@@ -121,6 +134,11 @@ impl Metrics {
                 .iter()
                 .filter(|&&n| n > 0)
                 .count(),
+            fallback_steps: log.fallback.iter().filter(|&&f| f).count(),
+            task_relaxation: Relaxation {
+                steps: log.slack.iter().filter(|&&s| s > 1e-6).count(),
+                max_slack: log.slack.iter().copied().fold(0.0, f64::max),
+            },
         }
     }
 }

@@ -45,4 +45,76 @@ pub enum SolverError {
         /// Upper bound.
         upper: f64,
     },
+    /// The QP solver stopped without a usable answer; the status says why.
+    #[error("QP solver failed after {iterations} iterations: {status}")]
+    QpFailed {
+        /// Why Clarabel stopped.
+        status: QpFailure,
+        /// Interior-point iterations spent.
+        iterations: u32,
+    },
+    /// Clarabel refused the problem data or an update of it.
+    #[error("QP setup: {0}")]
+    QpSetup(String),
+    /// A solver setting is out of range.
+    #[error("solver setting `{field}` is {value}; it must be positive and finite")]
+    InvalidSetting {
+        /// The setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+impl SolverError {
+    /// Whether the solver ran and failed on a valid problem (so a fallback command makes sense),
+    /// as opposed to being given an invalid problem.
+    pub fn is_solver_failure(&self) -> bool {
+        matches!(self, SolverError::QpFailed { .. })
+    }
+}
+
+/// Every way a Clarabel solve can end without a command (its non-solved statuses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpFailure {
+    /// The constraints cannot all hold (hard mode with bounds that forbid the task).
+    PrimalInfeasible,
+    /// Primal infeasible at reduced accuracy.
+    AlmostPrimalInfeasible,
+    /// The objective is unbounded below (cannot happen with positive weights).
+    DualInfeasible,
+    /// Dual infeasible at reduced accuracy.
+    AlmostDualInfeasible,
+    /// The iteration limit was reached.
+    MaxIterations,
+    /// The time limit was reached.
+    MaxTime,
+    /// A numerical error stopped the solver.
+    NumericalError,
+    /// The solver made no progress.
+    InsufficientProgress,
+    /// A user callback stopped the solver.
+    CallbackTerminated,
+    /// The solver did not run.
+    Unsolved,
+}
+
+impl std::fmt::Display for QpFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = match self {
+            QpFailure::PrimalInfeasible => {
+                "primal infeasible (the bounds and rows forbid the task)"
+            }
+            QpFailure::AlmostPrimalInfeasible => "almost primal infeasible",
+            QpFailure::DualInfeasible => "dual infeasible",
+            QpFailure::AlmostDualInfeasible => "almost dual infeasible",
+            QpFailure::MaxIterations => "iteration limit reached",
+            QpFailure::MaxTime => "time limit reached",
+            QpFailure::NumericalError => "numerical error",
+            QpFailure::InsufficientProgress => "insufficient progress",
+            QpFailure::CallbackTerminated => "stopped by a callback",
+            QpFailure::Unsolved => "not solved",
+        };
+        f.write_str(text)
+    }
 }

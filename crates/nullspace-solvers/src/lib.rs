@@ -2,7 +2,9 @@
 //!
 //! A [`VelocityProblem`] holds the task Jacobian `J`, task velocity `b`, preferred velocity
 //! `v0`, input weights, bounds and inequality rows; a [`RedundancySolver`] turns it into the
-//! command `v`. [`PseudoInverse`] is the paper's closed form (eq. 7) with weights and damping.
+//! command `v`. [`PseudoInverse`] is the paper's closed form (eq. 7) with weights and damping;
+//! [`ClarabelQp`] adds bounds and inequality rows through a Clarabel QP, with the closed form
+//! as its fast path.
 
 #![warn(missing_docs)]
 
@@ -10,11 +12,13 @@ mod dense;
 mod error;
 mod problem;
 mod pseudo_inverse;
+mod qp;
 mod report;
 
-pub use error::SolverError;
+pub use error::{QpFailure, SolverError};
 pub use problem::VelocityProblem;
 pub use pseudo_inverse::{Damping, PseudoInverse, bound_violations, row_violations};
+pub use qp::{ClarabelQp, QpSettings};
 pub use report::{SolveReport, SolveStatus};
 
 use nalgebra::DVector;

@@ -7,6 +7,10 @@ pub enum SolveStatus {
     Solved,
     /// The answer was damped near a singularity: `J v = b` holds only approximately.
     Damped,
+    /// An iterative solver stopped at reduced accuracy (Clarabel's `AlmostSolved`).
+    AlmostSolved,
+    /// The solver failed and a caller substituted a safe command (see the controller).
+    Fallback,
 }
 
 /// Facts about one solve, cheap to copy (no heap): the control step stays allocation-free.

@@ -1,0 +1,374 @@
+//! The constrained solver: a Clarabel QP with input bounds and inequality rows, certified
+//! against the closed form and skipped when the closed form already satisfies every limit.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::DVector;
+
+use crate::pseudo_inverse::{bound_violations, row_violations};
+use crate::{
+    PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
+    VelocityProblem,
+};
+
+/// Settings of [`ClarabelQp`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpSettings {
+    /// Weight `rho` of the task slack: large, so that the task dominates and the slack is used
+    /// only when the bounds make the task impossible.
+    pub rho: f64,
+    /// No slack: `J v = b` is a hard constraint and an impossible task is a reported failure.
+    pub hard: bool,
+    /// Answer with the closed form when it already satisfies every bound and row.
+    pub fast_path: bool,
+    /// Interior-point iteration limit per solve.
+    pub max_iter: u32,
+    /// Wall-time limit per solve in seconds.
+    pub time_limit: f64,
+    /// Magnitude that stands for an infinite bound (Clarabel needs finite data).
+    pub unbounded: f64,
+}
+
+impl Default for QpSettings {
+    fn default() -> Self {
+        QpSettings {
+            rho: 1e8,
+            hard: false,
+            fast_path: true,
+            max_iter: 50,
+            time_limit: 0.005,
+            unbounded: 1e4,
+        }
+    }
+}
+
+/// The shape the current Clarabel solver was built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Shape {
+    tasks: usize,
+    inputs: usize,
+    rows: usize,
+    hard: bool,
+}
+
+impl Shape {
+    fn variables(&self) -> usize {
+        if self.hard {
+            self.inputs
+        } else {
+            self.inputs + self.tasks
+        }
+    }
+
+    fn constraints(&self) -> usize {
+        self.tasks + 2 * self.inputs + self.rows
+    }
+}
+
+/// `min 1/2 (v - v0)^T M (v - v0) + rho/2 |s|^2  s.t.  J v + s = b,  lo <= v <= hi,  G v <= h`
+/// (docs/design.md section 4), solved by Clarabel's interior-point method.
+///
+/// With nothing active the optimum is the closed form (up to `O(1/rho)` from the slack), so the
+/// fast path computes the closed form first and returns it whenever it satisfies every bound
+/// and row. Otherwise one Clarabel solver, built for the problem's shape, is updated in place
+/// (`update_P`, `update_q`, `update_A`, `update_b`; presolve off) and re-solved. Solutions are
+/// projected onto the box `lo <= v <= hi` to remove interior-point tolerance (at most the
+/// solver's feasibility tolerance). `Solved` and `AlmostSolved` give a command; any other
+/// Clarabel status is a [`SolverError::QpFailed`] carrying it.
+///
+/// ```
+/// use nalgebra::DVector;
+/// use nullspace_solvers::{ClarabelQp, RedundancySolver, VelocityProblem};
+/// let mut problem = VelocityProblem::new(1, 2);
+/// problem.jacobian.copy_from_slice(&[1.0, 1.0]);
+/// problem.task_velocity[0] = 2.0;
+/// problem.upper[0] = 0.5; // the closed form would give v = (1, 1)
+/// let mut v = DVector::zeros(2);
+/// let report = ClarabelQp::default().solve(&problem, &mut v).unwrap();
+/// assert!(!report.closed_form);
+/// assert!((v[0] - 0.5).abs() < 1e-6 && (v[1] - 1.5).abs() < 1e-6);
+/// ```
+pub struct ClarabelQp {
+    settings: QpSettings,
+    closed_form: PseudoInverse,
+    solver: Option<(Shape, DefaultSolver<f64>)>,
+    p_values: Vec<f64>,
+    q: Vec<f64>,
+    a_values: Vec<f64>,
+    b: Vec<f64>,
+    violated: Vec<usize>,
+    row_values: DVector<f64>,
+}
+
+impl Default for ClarabelQp {
+    fn default() -> Self {
+        ClarabelQp::new(QpSettings::default())
+    }
+}
+
+impl std::fmt::Debug for ClarabelQp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ClarabelQp")
+            .field("settings", &self.settings)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ClarabelQp {
+    /// A QP solver with `settings`.
+    pub fn new(settings: QpSettings) -> Self {
+        ClarabelQp {
+            settings,
+            closed_form: PseudoInverse::default(),
+            solver: None,
+            p_values: Vec::new(),
+            q: Vec::new(),
+            a_values: Vec::new(),
+            b: Vec::new(),
+            violated: Vec::new(),
+            row_values: DVector::zeros(0),
+        }
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> QpSettings {
+        self.settings
+    }
+
+    /// Checks the settings, naming the field at fault.
+    pub fn validate_settings(settings: &QpSettings) -> Result<(), SolverError> {
+        let checks = [
+            (
+                "rho",
+                settings.rho,
+                settings.rho > 0.0 && settings.rho.is_finite(),
+            ),
+            ("time_limit", settings.time_limit, settings.time_limit > 0.0),
+            (
+                "unbounded",
+                settings.unbounded,
+                settings.unbounded > 0.0 && settings.unbounded.is_finite(),
+            ),
+            ("max_iter", settings.max_iter as f64, settings.max_iter > 0),
+        ];
+        match checks.iter().find(|(_, _, ok)| !ok) {
+            Some(&(field, value, _)) => Err(SolverError::InvalidSetting { field, value }),
+            None => Ok(()),
+        }
+    }
+
+    fn clarabel_settings(&self) -> DefaultSettings<f64> {
+        DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .max_iter(self.settings.max_iter)
+            .time_limit(self.settings.time_limit)
+            .build()
+            .expect("every field set here is valid")
+    }
+
+    /// Writes P, q, A, b for `problem` into the value buffers (fixed sparsity per shape).
+    fn write_data(&mut self, problem: &VelocityProblem, shape: Shape) {
+        let (m, n) = (shape.tasks, shape.inputs);
+        let unbounded = self.settings.unbounded;
+        self.p_values.clear();
+        self.p_values.extend(problem.weights.iter());
+        self.q.clear();
+        self.q.extend(
+            problem
+                .weights
+                .iter()
+                .zip(problem.preferred.iter())
+                .map(|(w, v0)| -w * v0),
+        );
+        if !shape.hard {
+            self.p_values
+                .extend(std::iter::repeat_n(self.settings.rho, m));
+            self.q.extend(std::iter::repeat_n(0.0, m));
+        }
+        // A, column by column: v_j has its J column, +1 (upper bound), -1 (lower bound), its G
+        // column; slack s_i has +1 in task row i.
+        self.a_values.clear();
+        for j in 0..n {
+            self.a_values.extend(problem.jacobian.column(j).iter());
+            self.a_values.push(1.0);
+            self.a_values.push(-1.0);
+            self.a_values
+                .extend(problem.constraint_matrix.column(j).iter());
+        }
+        if !shape.hard {
+            self.a_values.extend(std::iter::repeat_n(1.0, m));
+        }
+        self.b.clear();
+        self.b.extend(problem.task_velocity.iter());
+        self.b
+            .extend(problem.upper.iter().map(|&hi| hi.min(unbounded)));
+        self.b
+            .extend(problem.lower.iter().map(|&lo| -(lo.max(-unbounded))));
+        self.b.extend(problem.constraint_bound.iter());
+    }
+
+    /// Builds a Clarabel solver for `shape` from the current value buffers.
+    fn build(&self, shape: Shape) -> Result<DefaultSolver<f64>, SolverError> {
+        let (m, n, p) = (shape.tasks, shape.inputs, shape.rows);
+        let variables = shape.variables();
+        let diagonal: Vec<usize> = (0..variables).collect();
+        let p_matrix = CscMatrix::new(
+            variables,
+            variables,
+            (0..=variables).collect(),
+            diagonal,
+            self.p_values.clone(),
+        );
+        let mut colptr = Vec::with_capacity(variables + 1);
+        let mut rowval = Vec::with_capacity(self.a_values.len());
+        colptr.push(0);
+        for j in 0..n {
+            rowval.extend(0..m);
+            rowval.push(m + j);
+            rowval.push(m + n + j);
+            rowval.extend(m + 2 * n..m + 2 * n + p);
+            colptr.push(rowval.len());
+        }
+        if !shape.hard {
+            for i in 0..m {
+                rowval.push(i);
+                colptr.push(rowval.len());
+            }
+        }
+        let a_matrix = CscMatrix::new(
+            shape.constraints(),
+            variables,
+            colptr,
+            rowval,
+            self.a_values.clone(),
+        );
+        let cones = [
+            SupportedConeT::ZeroConeT(m),
+            SupportedConeT::NonnegativeConeT(2 * n + p),
+        ];
+        DefaultSolver::new(
+            &p_matrix,
+            &self.q,
+            &a_matrix,
+            &self.b,
+            &cones,
+            self.clarabel_settings(),
+        )
+        .map_err(|e| SolverError::QpSetup(e.to_string()))
+    }
+
+    fn update(&mut self) -> Result<(), SolverError> {
+        let (_, solver) = self.solver.as_mut().expect("built before update");
+        let setup = |e: clarabel::solver::DataUpdateError| SolverError::QpSetup(e.to_string());
+        solver.update_P(&self.p_values).map_err(setup)?;
+        solver.update_q(&self.q).map_err(setup)?;
+        solver.update_A(&self.a_values).map_err(setup)?;
+        solver.update_b(&self.b).map_err(setup)?;
+        Ok(())
+    }
+}
+
+impl RedundancySolver for ClarabelQp {
+    fn name(&self) -> &'static str {
+        "qp"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
+        ClarabelQp::validate_settings(&self.settings)?;
+        // The closed form validates the problem and is the fast path's candidate.
+        let closed = self.closed_form.solve(problem, v)?;
+        let satisfied = closed.bound_violations == 0 && closed.row_violations == 0;
+        if self.settings.fast_path && satisfied && closed.status == SolveStatus::Solved {
+            return Ok(closed);
+        }
+        let (m, n) = problem.jacobian.shape();
+        let shape = Shape {
+            tasks: m,
+            inputs: n,
+            rows: problem.constraint_bound.len(),
+            hard: self.settings.hard,
+        };
+        self.write_data(problem, shape);
+        match &self.solver {
+            Some((built, _)) if *built == shape => self.update()?,
+            _ => {
+                let solver = self.build(shape)?;
+                self.solver = Some((shape, solver));
+            }
+        }
+        let (_, solver) = self.solver.as_mut().expect("built above");
+        solver.solve();
+        let solution = &solver.solution;
+        let status = match solution.status {
+            SolverStatus::Solved => SolveStatus::Solved,
+            SolverStatus::AlmostSolved => SolveStatus::AlmostSolved,
+            other => {
+                return Err(SolverError::QpFailed {
+                    status: QpFailure::from(other),
+                    iterations: solution.iterations,
+                });
+            }
+        };
+        if solution.x.iter().any(|x| !x.is_finite()) {
+            return Err(SolverError::QpFailed {
+                status: QpFailure::NumericalError,
+                iterations: solution.iterations,
+            });
+        }
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = solution.x[i].clamp(problem.lower[i], problem.upper[i]);
+        }
+        let slack_norm = if shape.hard {
+            0.0
+        } else {
+            solution.x[n..].iter().map(|s| s * s).sum::<f64>().sqrt()
+        };
+        let residual_norm = (&problem.jacobian * &*v - &problem.task_velocity).norm();
+        let iterations = solution.iterations;
+        let (bound_count, worst_bound) = bound_violations(problem, v, &mut self.violated);
+        if self.row_values.len() != shape.rows {
+            self.row_values = DVector::zeros(shape.rows);
+        }
+        let (row_count, worst_row) = row_violations(problem, v, &mut self.row_values);
+        Ok(SolveReport {
+            status,
+            iterations,
+            closed_form: false,
+            damping: 0.0,
+            min_eigenvalue: closed.min_eigenvalue,
+            residual_norm,
+            slack_norm,
+            bound_violations: bound_count,
+            worst_bound_violation: worst_bound,
+            row_violations: row_count,
+            worst_row_violation: worst_row,
+        })
+    }
+}
+
+impl From<SolverStatus> for QpFailure {
+    fn from(status: SolverStatus) -> Self {
+        match status {
+            SolverStatus::PrimalInfeasible => QpFailure::PrimalInfeasible,
+            SolverStatus::AlmostPrimalInfeasible => QpFailure::AlmostPrimalInfeasible,
+            SolverStatus::DualInfeasible => QpFailure::DualInfeasible,
+            SolverStatus::AlmostDualInfeasible => QpFailure::AlmostDualInfeasible,
+            SolverStatus::MaxIterations => QpFailure::MaxIterations,
+            SolverStatus::MaxTime => QpFailure::MaxTime,
+            SolverStatus::NumericalError => QpFailure::NumericalError,
+            SolverStatus::InsufficientProgress => QpFailure::InsufficientProgress,
+            SolverStatus::CallbackTerminated => QpFailure::CallbackTerminated,
+            SolverStatus::Unsolved => QpFailure::Unsolved,
+            // A solved status never reaches here; treat it as the least surprising failure.
+            SolverStatus::Solved | SolverStatus::AlmostSolved => QpFailure::Unsolved,
+        }
+    }
+}
