@@ -383,3 +383,54 @@ fn tasks_the_robot_cannot_do_are_refused() {
         &["field `task.trajectory`", "only used by pose tasks"],
     );
 }
+
+#[test]
+fn bad_solver_settings_and_compare_failures_leave_nothing() {
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&[
+            "run",
+            "experiment1.toml",
+            "--solver",
+            "qp",
+            "--set",
+            "qp.rho=-1",
+        ]),
+        &["field `qp.rho`"],
+    );
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "qp.rhoo=1"]),
+        &["unknown field `rhoo`"],
+    );
+    assert_mentions(
+        &case.fails(&[
+            "run",
+            "experiment1.toml",
+            "--set",
+            "limits.acceleration.q9=1",
+        ]),
+        &["limits.acceleration.q9", "no input `q9`"],
+    );
+    let out = case.path("cmp");
+    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+        .args([
+            "compare",
+            "experiment1.toml",
+            "--solvers",
+            "pseudo-inverse,simplex",
+            "--out",
+            "cmp",
+        ])
+        .current_dir(case.dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success() && stderr.contains("unknown solver `simplex`"),
+        "{stderr}"
+    );
+    assert!(
+        !out.exists(),
+        "compare left output behind after a failed run"
+    );
+}

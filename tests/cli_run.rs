@@ -292,3 +292,75 @@ q = [0, 0, 0, 0, 0.5, -0.5]
         "forearm origin at a + l2"
     );
 }
+
+#[test]
+fn compare_writes_both_solvers_and_the_side_by_side_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    let printed = nullspace(&[
+        "compare",
+        "robots/akasha/experiment1.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    for row in [
+        "tracking error max",
+        "position limit violations",
+        "velocity limit violations",
+        "manipulability min",
+        "clearance min",
+        "step time median",
+        "step time p99",
+        "closed-form share",
+    ] {
+        assert!(printed.contains(row), "table lacks {row}:\n{printed}");
+    }
+    for solver in ["pseudo-inverse", "qp"] {
+        assert!(out.join(solver).join("summary.json").is_file());
+        assert!(out.join(solver).join("trajectory.csv").is_file());
+    }
+    let markdown = fs::read_to_string(out.join("comparison.md")).unwrap();
+    assert!(markdown.contains("| metric | unit | pseudo-inverse | qp |"));
+    let comparison: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("comparison.json")).unwrap()).unwrap();
+    let qp = &comparison["summaries"]["qp"];
+    let closed = &comparison["summaries"]["pseudo-inverse"];
+    assert_eq!(qp["solver"], "qp");
+    assert_eq!(qp["limits"]["position_violations"], 0);
+    assert_eq!(qp["limits"]["velocity_violations"], 0);
+    assert!(closed["limits"]["position_violations"].as_u64().unwrap() > 0);
+    assert!(qp["tracking_error"]["max_after_settling"].as_f64().unwrap() < 0.01);
+    let rows = comparison["table"].as_array().unwrap();
+    assert!(
+        rows.iter()
+            .any(|r| r["metric"] == "closed-form share" && r["values"]["pseudo-inverse"] == 1.0)
+    );
+}
+
+#[test]
+fn qp_settings_from_the_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("hard");
+    nullspace(&[
+        "run",
+        "robots/akasha/experiment1.toml",
+        "--solver",
+        "qp",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "qp.fast_path=false",
+        "--set",
+        "duration=3",
+        "--set",
+        "limits.acceleration={u = 3.0, w = 5.0}",
+    ]);
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["solver"], "qp");
+    assert_eq!(
+        summary["closed_form_share"], 0.0,
+        "fast path off: Clarabel answers every step"
+    );
+    assert_eq!(summary["limits"]["velocity_violations"], 0);
+}

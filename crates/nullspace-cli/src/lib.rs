@@ -34,13 +34,30 @@ pub enum Command {
         /// Output folder (default: `out/<scenario name>`).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Solver: pseudo-inverse.
+        /// Solver: pseudo-inverse or qp.
         #[arg(long)]
         solver: Option<String>,
         /// Plant: design, euler or exact.
         #[arg(long)]
         plant: Option<String>,
         /// Override a scenario field by its dotted path, e.g. --set task.gains=[0.8,0.8,0.8].
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// Run a scenario once per solver; write one folder each, comparison.json and comparison.md.
+    Compare {
+        /// Scenario file (default: robots/akasha/experiment1.toml).
+        scenario: Option<PathBuf>,
+        /// Output folder (default: `out/<scenario name>-compare`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Solvers, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "pseudo-inverse,qp")]
+        solvers: Vec<String>,
+        /// Plant: design, euler or exact.
+        #[arg(long)]
+        plant: Option<String>,
+        /// Override a scenario field by its dotted path, for every run.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
@@ -103,6 +120,22 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 sets,
             };
             commands::run::run(&options)
+        }
+        Command::Compare {
+            scenario,
+            out,
+            solvers,
+            plant,
+            sets,
+        } => {
+            let options = commands::compare::CompareOptions {
+                scenario: scenario.unwrap_or_else(default_scenario),
+                out,
+                solvers,
+                plant,
+                sets,
+            };
+            commands::compare::compare(&options)
         }
         Command::Inspect {
             robot,

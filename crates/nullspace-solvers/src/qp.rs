@@ -9,7 +9,7 @@ use nalgebra::DVector;
 
 use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::{
-    PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
+    Damping, PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
     VelocityProblem,
 };
 
@@ -119,9 +119,14 @@ impl std::fmt::Debug for ClarabelQp {
 impl ClarabelQp {
     /// A QP solver with `settings`.
     pub fn new(settings: QpSettings) -> Self {
+        ClarabelQp::with_damping(settings, Damping::default())
+    }
+
+    /// A QP solver whose closed-form fast path uses `damping` near singularities.
+    pub fn with_damping(settings: QpSettings, damping: Damping) -> Self {
         ClarabelQp {
             settings,
-            closed_form: PseudoInverse::default(),
+            closed_form: PseudoInverse::with_damping(damping),
             solver: None,
             p_values: Vec::new(),
             q: Vec::new(),

@@ -97,8 +97,8 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
     Ok(RunResult { summary, log })
 }
 
-/// Writes `summary.json` and `trajectory.csv` into `dir`, all or nothing.
-pub fn write(result: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+/// The files of one run, `summary.json` and `trajectory.csv`, under folder `prefix`.
+pub fn files(result: &RunResult, prefix: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     let mut json = serde_json::to_vec_pretty(&result.summary).expect("summary serialises");
     json.push(b'\n');
     let mut csv = Vec::new();
@@ -106,7 +106,15 @@ pub fn write(result: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
         .log
         .write_csv(&mut csv)
         .expect("writing to memory cannot fail");
-    output::write_all(dir, &[("summary.json", json), ("trajectory.csv", csv)])
+    vec![
+        (prefix.join("summary.json"), json),
+        (prefix.join("trajectory.csv"), csv),
+    ]
+}
+
+/// Writes `summary.json` and `trajectory.csv` into `dir`, all or nothing.
+pub fn write(result: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    output::write_all(dir, &files(result, Path::new("")))
 }
 
 /// `nullspace run`: simulate, write, print the human summary.

@@ -1,0 +1,236 @@
+//! `nullspace compare`: one scenario, several solvers, a side-by-side table.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde_json::{Value, json};
+
+use crate::commands::run::{RunOptions, RunResult, files, simulate};
+use crate::{CliError, output};
+
+/// Options of `nullspace compare`.
+#[derive(Debug, Clone, Default)]
+pub struct CompareOptions {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Output folder (default `out/<scenario>-compare`).
+    pub out: Option<PathBuf>,
+    /// Solvers to compare (default: pseudo-inverse and qp).
+    pub solvers: Vec<String>,
+    /// Plant override.
+    pub plant: Option<String>,
+    /// `--set` overrides, applied to every run.
+    pub sets: Vec<String>,
+}
+
+/// One row of the table: a label, a unit and how to read the figure from a summary.
+struct Row {
+    label: &'static str,
+    unit: &'static str,
+    pointer: &'static str,
+    percent: bool,
+}
+
+const ROWS: &[Row] = &[
+    Row {
+        label: "tracking error max",
+        unit: "m",
+        pointer: "/tracking_error/max",
+        percent: false,
+    },
+    Row {
+        label: "tracking error rms",
+        unit: "m",
+        pointer: "/tracking_error/rms",
+        percent: false,
+    },
+    Row {
+        label: "tracking error final",
+        unit: "m",
+        pointer: "/tracking_error/final",
+        percent: false,
+    },
+    Row {
+        label: "tracking error after settling",
+        unit: "m",
+        pointer: "/tracking_error/max_after_settling",
+        percent: false,
+    },
+    Row {
+        label: "position limit violations",
+        unit: "samples",
+        pointer: "/limits/position_violations",
+        percent: false,
+    },
+    Row {
+        label: "worst position violation",
+        unit: "m or rad",
+        pointer: "/limits/max_position_violation",
+        percent: false,
+    },
+    Row {
+        label: "velocity limit violations",
+        unit: "samples",
+        pointer: "/limits/velocity_violations",
+        percent: false,
+    },
+    Row {
+        label: "worst velocity violation",
+        unit: "m/s or rad/s",
+        pointer: "/limits/max_velocity_violation",
+        percent: false,
+    },
+    Row {
+        label: "manipulability min",
+        unit: "",
+        pointer: "/manipulability/min",
+        percent: false,
+    },
+    Row {
+        label: "manipulability mean",
+        unit: "",
+        pointer: "/manipulability/mean",
+        percent: false,
+    },
+    Row {
+        label: "clearance min",
+        unit: "m",
+        pointer: "/clearance/min",
+        percent: false,
+    },
+    Row {
+        label: "step time median",
+        unit: "us",
+        pointer: "/solve_time_us/median",
+        percent: false,
+    },
+    Row {
+        label: "step time p99",
+        unit: "us",
+        pointer: "/solve_time_us/p99",
+        percent: false,
+    },
+    Row {
+        label: "step time max",
+        unit: "us",
+        pointer: "/solve_time_us/max",
+        percent: false,
+    },
+    Row {
+        label: "closed-form share",
+        unit: "",
+        pointer: "/closed_form_share",
+        percent: true,
+    },
+    Row {
+        label: "task relaxed (slack) steps",
+        unit: "steps",
+        pointer: "/task_relaxation/steps",
+        percent: false,
+    },
+    Row {
+        label: "fallback steps",
+        unit: "steps",
+        pointer: "/fallback_steps",
+        percent: false,
+    },
+];
+
+fn cell(value: Option<&Value>, percent: bool) -> String {
+    match value {
+        None | Some(Value::Null) => "—".into(),
+        Some(Value::Number(n)) if n.is_u64() => n.to_string(),
+        Some(v) => match v.as_f64() {
+            Some(x) if percent => format!("{:.0}%", 100.0 * x),
+            Some(x) if x == 0.0 => "0".into(),
+            Some(x) if x.abs() >= 100.0 => format!("{x:.1}"),
+            Some(x) if x.abs() >= 0.01 => format!("{x:.4}"),
+            Some(x) => format!("{x:.3e}"),
+            None => v.to_string(),
+        },
+    }
+}
+
+/// The comparison as a Markdown table (also what is printed).
+pub fn table(summaries: &[(String, Value)]) -> String {
+    let mut out = String::new();
+    let names: Vec<&str> = summaries.iter().map(|(n, _)| n.as_str()).collect();
+    let _ = writeln!(out, "| metric | unit | {} |", names.join(" | "));
+    let _ = writeln!(out, "|---|---|{}", "---:|".repeat(names.len()));
+    for row in ROWS {
+        let cells: Vec<String> = summaries
+            .iter()
+            .map(|(_, s)| cell(s.pointer(row.pointer), row.percent))
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} |",
+            row.label,
+            row.unit,
+            cells.join(" | ")
+        );
+    }
+    out
+}
+
+/// Runs every solver, then writes all folders, `comparison.json` and `comparison.md` at once.
+pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
+    let solvers = if options.solvers.is_empty() {
+        vec!["pseudo-inverse".to_string(), "qp".to_string()]
+    } else {
+        options.solvers.clone()
+    };
+    let mut results: Vec<(String, RunResult)> = Vec::with_capacity(solvers.len());
+    for solver in &solvers {
+        let run = RunOptions {
+            scenario: options.scenario.clone(),
+            out: None,
+            solver: Some(solver.clone()),
+            plant: options.plant.clone(),
+            sets: options.sets.clone(),
+        };
+        results.push((solver.clone(), simulate(&run)?));
+    }
+    let scenario = results[0].1.summary.scenario.clone();
+    let summaries: Vec<(String, Value)> = results
+        .iter()
+        .map(|(name, r)| {
+            (
+                name.clone(),
+                serde_json::to_value(&r.summary).unwrap_or(Value::Null),
+            )
+        })
+        .collect();
+    let markdown = table(&summaries);
+    let comparison = json!({
+        "scenario": scenario,
+        "scenario_file": options.scenario.display().to_string(),
+        "solvers": solvers,
+        "summaries": summaries.iter().map(|(n, s)| (n.clone(), s.clone())).collect::<serde_json::Map<_, _>>(),
+        "table": ROWS.iter().map(|row| json!({
+            "metric": row.label,
+            "unit": row.unit,
+            "values": summaries.iter().map(|(n, s)| (n.clone(), s.pointer(row.pointer).cloned().unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>(),
+        })).collect::<Vec<_>>(),
+    });
+    let mut all = Vec::new();
+    for (name, result) in &results {
+        all.extend(files(result, Path::new(name)));
+    }
+    let mut json_bytes = serde_json::to_vec_pretty(&comparison).unwrap_or_default();
+    json_bytes.push(b'\n');
+    all.push(("comparison.json".into(), json_bytes));
+    let document = format!("# {scenario}: {}\n\n{markdown}", solvers.join(" vs "));
+    all.push(("comparison.md".into(), document.into_bytes()));
+    let dir = options
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{scenario}-compare")));
+    output::write_all(&dir, &all)?;
+    Ok(format!(
+        "{scenario} — {}\n\n{markdown}\nwrote {} ({} folders, comparison.json, comparison.md)\n",
+        solvers.join(" vs "),
+        dir.display(),
+        solvers.len()
+    ))
+}

@@ -1,0 +1,255 @@
+//! Scenario files: robot, timing, plant, solver, task, initial state and objectives in TOML.
+//!
+//! See `docs/scenario-format.md` for the full format; `robots/akasha/experiment1.toml` is the
+//! reference example.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::{CliError, overrides};
+use nullspace_control::{Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController};
+use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_objectives::Posture;
+use nullspace_solvers::{
+    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
+};
+
+mod spec;
+mod trajectory;
+mod values;
+
+pub use spec::*;
+pub use values::scalar;
+use values::{finite, initial_state, input_index, positive_finite};
+
+/// A scenario read, overridden and validated, with its robot loaded.
+pub struct Scenario {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// Its name.
+    pub name: String,
+    /// The file contents after overrides.
+    pub spec: ScenarioFile,
+    /// The robot.
+    pub robot: Arc<Robot>,
+    /// Initial coordinates.
+    pub q0: Vec<f64>,
+    /// Plant kind.
+    pub plant: PlantKind,
+}
+
+/// Solvers known to the command line.
+pub const SOLVERS: &str = "pseudo-inverse, qp";
+
+impl Scenario {
+    /// Reads `path`, applies `--set` overrides, and validates everything that can be checked
+    /// before running (the robot is loaded).
+    pub fn load(path: &Path, sets: &[String]) -> Result<Self, CliError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| CliError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        for assignment in sets {
+            overrides::apply(&mut table, assignment)?;
+        }
+        let spec: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| {
+                let field = e.path().to_string();
+                // toml repeats the path on a second line; the first line says it all.
+                let message = e.inner().to_string();
+                let message = message.lines().next().unwrap_or_default().to_string();
+                CliError::field(
+                    path,
+                    if field == "." {
+                        "(top level)".to_string()
+                    } else {
+                        field
+                    },
+                    message,
+                )
+            })?;
+        let name = spec.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into())
+        });
+        positive_finite(path, "period", spec.period)?;
+        if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
+            return Err(CliError::field(
+                path,
+                "duration",
+                format!(
+                    "is {}; it must be a finite, non-negative number of seconds",
+                    spec.duration
+                ),
+            ));
+        }
+        let plant =
+            PlantKind::from_name(&spec.plant).map_err(|e| CliError::field(path, "plant", e))?;
+        if !["pseudo-inverse", "pinv", "qp"].contains(&spec.solver.as_str()) {
+            return Err(CliError::field(
+                path,
+                "solver",
+                format!("unknown solver `{}` (known: {SOLVERS})", spec.solver),
+            ));
+        }
+        let folder = path.parent().unwrap_or_else(|| Path::new("."));
+        let robot_path = folder.join(&spec.robot);
+        let robot = Arc::new(nullspace_kinematics::load_robot(
+            &robot_path,
+            spec.base_link.as_deref(),
+            spec.tip_link.as_deref(),
+        )?);
+        let q0 = initial_state(path, &spec, robot.as_ref())?;
+        Ok(Scenario {
+            path: path.to_path_buf(),
+            name,
+            spec,
+            robot,
+            q0,
+            plant,
+        })
+    }
+
+    /// Builds the simulation this scenario describes.
+    pub fn simulation(&self) -> Result<Simulation, CliError> {
+        let path = self.path.as_path();
+        let spec = &self.spec;
+        let model: Arc<dyn KinematicModel> = self.robot.clone();
+        let kind = match spec.task.kind.as_str() {
+            "position" => TaskKind::Position,
+            "pose" => TaskKind::Pose,
+            other => {
+                return Err(CliError::field(
+                    path,
+                    "task.kind",
+                    format!("unknown task kind `{other}` (known: position, pose)"),
+                ));
+            }
+        };
+        if kind.rows() > model.nv() {
+            return Err(CliError::field(
+                path,
+                "task.kind",
+                format!(
+                    "a {} task has {} rows but robot `{}` has only {} inputs ({}): it cannot be tracked",
+                    kind.name(),
+                    kind.rows(),
+                    model.name(),
+                    model.nv(),
+                    model.input_names().join(", ")
+                ),
+            ));
+        }
+        let task = Task::new(kind, &spec.task.gains)
+            .map_err(|e| CliError::field(path, "task.gains", e))?;
+        let solver = self.solver()?;
+        let mut controller = TrackingController::new(model.clone(), task, spec.period, solver)
+            .map_err(|e| CliError::field(path, "period", e))?;
+        controller
+            .set_position_limit_gain(spec.limits.position_gain)
+            .map_err(|e| CliError::field(path, "limits.position_gain", e))?;
+        if !spec.limits.acceleration.is_empty() {
+            let mut limits = vec![f64::INFINITY; model.nv()];
+            for (name, &a) in &spec.limits.acceleration {
+                let field = format!("limits.acceleration.{name}");
+                let i = input_index(path, &field, model.as_ref(), name)?;
+                positive_finite(path, &field, a)?;
+                limits[i] = a;
+            }
+            controller
+                .set_acceleration_limits(&limits)
+                .map_err(|e| CliError::field(path, "limits.acceleration", e))?;
+        }
+        if !spec.input_weights.is_empty() {
+            let mut weights = vec![1.0; model.nv()];
+            for (name, &w) in &spec.input_weights {
+                let field = format!("input_weights.{name}");
+                let i = input_index(path, &field, model.as_ref(), name)?;
+                positive_finite(path, &field, w)?;
+                weights[i] = w;
+            }
+            controller
+                .set_input_weights(&weights)
+                .map_err(|e| CliError::field(path, "input_weights", e))?;
+        }
+        for (index, objective) in spec.objectives.iter().enumerate() {
+            let ObjectiveSpec::Posture {
+                weight,
+                targets,
+                gains,
+            } = objective;
+            let field = format!("objectives[{index}]");
+            finite(path, &format!("{field}.weight"), *weight)?;
+            let mut resolved = Vec::new();
+            for (coordinate, target) in targets {
+                let target = scalar(path, &format!("{field}.targets.{coordinate}"), target)?;
+                let gain = gains.get(coordinate).copied().unwrap_or(1.0);
+                finite(path, &format!("{field}.gains.{coordinate}"), gain)?;
+                resolved.push((coordinate.as_str(), target, gain));
+            }
+            if let Some(name) = gains.keys().find(|k| !targets.contains_key(*k)) {
+                return Err(CliError::field(
+                    path,
+                    format!("{field}.gains.{name}"),
+                    "has a gain but no target",
+                ));
+            }
+            let posture = Posture::new(model.as_ref(), &resolved)
+                .map_err(|e| CliError::field(path, &field, e))?;
+            controller
+                .add_objective(*weight, Box::new(posture))
+                .map_err(|e| CliError::field(path, &field, e))?;
+        }
+        let trajectory = self.trajectory(kind)?;
+        let actuator = Actuator {
+            saturate: spec.actuator.saturate,
+            time_constant: spec.actuator.time_constant,
+        };
+        Simulation::new(
+            controller,
+            trajectory,
+            self.plant,
+            actuator,
+            &self.q0,
+            spec.duration,
+        )
+        .map_err(|source| CliError::control(path, source))
+    }
+
+    fn solver(&self) -> Result<Box<dyn RedundancySolver>, CliError> {
+        let settings = &self.spec.pseudo_inverse;
+        positive_finite(&self.path, "pseudo_inverse.epsilon", settings.epsilon)?;
+        positive_finite(&self.path, "pseudo_inverse.lambda_max", settings.lambda_max)?;
+        let damping = Damping {
+            epsilon: settings.epsilon,
+            lambda_max: settings.lambda_max,
+        };
+        if self.spec.solver != "qp" {
+            return Ok(Box::new(PseudoInverse::with_damping(damping)));
+        }
+        let qp = &self.spec.qp;
+        let settings = QpSettings {
+            rho: qp.rho,
+            hard: qp.hard,
+            fast_path: qp.fast_path,
+            max_iter: qp.max_iter,
+            time_limit: qp.time_limit,
+            ..QpSettings::default()
+        };
+        if let Err(SolverError::InvalidSetting { field, value }) =
+            ClarabelQp::validate_settings(&settings)
+        {
+            return Err(CliError::field(
+                &self.path,
+                format!("qp.{field}"),
+                format!("is {value}; it must be positive and finite"),
+            ));
+        }
+        Ok(Box::new(ClarabelQp::with_damping(settings, damping)))
+    }
+}

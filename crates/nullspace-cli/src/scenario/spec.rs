@@ -1,0 +1,228 @@
+//! The scenario file as written: the serde types of every table and field.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use nullspace_solvers::{Damping, QpSettings};
+use serde::Deserialize;
+
+/// A number, or an expression string such as `"-29*pi/36"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum Scalar {
+    /// A plain number.
+    Number(f64),
+    /// An expression (constants `pi`, `tau`).
+    Expression(String),
+}
+
+/// The scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name (default: the file stem).
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Robot manifest (`robot.toml`) or bare URDF, relative to the scenario file.
+    pub robot: PathBuf,
+    /// Tip link: required for a bare URDF robot, replaces the manifest's for a `robot.toml`.
+    pub tip_link: Option<String>,
+    /// Base link: default the URDF root for a bare URDF, replaces the manifest's for a `robot.toml`.
+    pub base_link: Option<String>,
+    /// Run length in seconds.
+    pub duration: f64,
+    /// Control period `T0` in seconds.
+    pub period: f64,
+    /// `design`, `euler` or `exact`.
+    #[serde(default = "default_plant")]
+    pub plant: String,
+    /// `pseudo-inverse`.
+    #[serde(default = "default_solver")]
+    pub solver: String,
+    /// The tracking task.
+    pub task: TaskSpec,
+    /// Initial state.
+    pub initial: InitialSpec,
+    /// Secondary objectives.
+    #[serde(default)]
+    pub objectives: Vec<ObjectiveSpec>,
+    /// Limit handling.
+    #[serde(default)]
+    pub limits: LimitSpec,
+    /// Actuator model between command and plant.
+    #[serde(default)]
+    pub actuator: ActuatorSpec,
+    /// Input weights `M` by input name (default 1).
+    #[serde(default)]
+    pub input_weights: BTreeMap<String, f64>,
+    /// Settings of the pseudo-inverse solver.
+    #[serde(default)]
+    pub pseudo_inverse: PseudoInverseSpec,
+    /// Settings of the QP solver.
+    #[serde(default)]
+    pub qp: QpSpec,
+}
+
+fn default_plant() -> String {
+    "exact".into()
+}
+
+fn default_solver() -> String {
+    "pseudo-inverse".into()
+}
+
+/// `[task]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// `position` (3 rows) or `pose` (6 rows).
+    pub kind: String,
+    /// Diagonal of `W`: one value, or one per row, each in (0, 1).
+    pub gains: Vec<f64>,
+    /// The desired trajectory.
+    pub trajectory: TrajectorySpec,
+}
+
+/// `[task.trajectory]`: per-axis expressions of `t`, or waypoints.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// `x(t)`.
+    pub x: Option<Scalar>,
+    /// `y(t)`.
+    pub y: Option<Scalar>,
+    /// `z(t)`.
+    pub z: Option<Scalar>,
+    /// `roll(t)` (pose tasks).
+    pub roll: Option<Scalar>,
+    /// `pitch(t)`.
+    pub pitch: Option<Scalar>,
+    /// `yaw(t)`.
+    pub yaw: Option<Scalar>,
+    /// Timed waypoints instead of expressions.
+    pub waypoints: Option<Vec<WaypointSpec>>,
+}
+
+/// One waypoint.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointSpec {
+    /// Time in seconds.
+    pub t: f64,
+    /// Position.
+    pub position: [Scalar; 3],
+    /// Orientation (roll, pitch, yaw), for pose tasks.
+    pub rpy: Option<[Scalar; 3]>,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Coordinates in the robot's order (numbers or expressions).
+    pub q: Vec<Scalar>,
+}
+
+/// `[[objectives]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ObjectiveSpec {
+    /// `v0 = H (q_d - q)` on the named coordinates.
+    Posture {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Desired values by coordinate name.
+        targets: BTreeMap<String, Scalar>,
+        /// Gains `H_i` by coordinate name (default 1).
+        #[serde(default)]
+        gains: BTreeMap<String, f64>,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[limits]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitSpec {
+    /// Gain `g` in (0, 1] turning position limits into velocity bounds.
+    #[serde(default = "one")]
+    pub position_gain: f64,
+    /// Acceleration limits by input name (m/s^2 or rad/s^2), for drives that cannot jump.
+    #[serde(default)]
+    pub acceleration: BTreeMap<String, f64>,
+}
+
+impl Default for LimitSpec {
+    fn default() -> Self {
+        LimitSpec {
+            position_gain: 1.0,
+            acceleration: BTreeMap::new(),
+        }
+    }
+}
+
+/// `[qp]`: settings of the Clarabel QP solver; absent fields keep their defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QpSpec {
+    /// Weight of the task slack.
+    pub rho: f64,
+    /// No slack: report an impossible task instead of relaxing it.
+    pub hard: bool,
+    /// Answer with the closed form when it satisfies every bound.
+    pub fast_path: bool,
+    /// Interior-point iteration limit.
+    pub max_iter: u32,
+    /// Time limit per solve, seconds.
+    pub time_limit: f64,
+}
+
+impl Default for QpSpec {
+    fn default() -> Self {
+        let d = QpSettings::default();
+        QpSpec {
+            rho: d.rho,
+            hard: d.hard,
+            fast_path: d.fast_path,
+            max_iter: d.max_iter,
+            time_limit: d.time_limit,
+        }
+    }
+}
+
+/// `[actuator]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Clip commands at the velocity limits before the plant.
+    #[serde(default)]
+    pub saturate: bool,
+    /// First-order lag time constant in seconds.
+    pub time_constant: Option<f64>,
+}
+
+/// `[pseudo_inverse]`; absent fields keep their defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PseudoInverseSpec {
+    /// Singular value below which damping starts.
+    pub epsilon: f64,
+    /// Damping at an exact singularity.
+    pub lambda_max: f64,
+}
+
+impl Default for PseudoInverseSpec {
+    fn default() -> Self {
+        let d = Damping::default();
+        PseudoInverseSpec {
+            epsilon: d.epsilon,
+            lambda_max: d.lambda_max,
+        }
+    }
+}

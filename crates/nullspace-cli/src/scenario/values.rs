@@ -1,0 +1,107 @@
+//! Numbers, expressions and names in scenario files, checked with the field they come from.
+
+use std::path::Path;
+
+use nullspace_control::evaluate_constant;
+use nullspace_kinematics::KinematicModel;
+
+use super::{Scalar, ScenarioFile};
+use crate::CliError;
+
+/// The index of input `name`, or an error naming the field and listing the inputs.
+pub(super) fn input_index(
+    path: &Path,
+    field: &str,
+    model: &dyn KinematicModel,
+    name: &str,
+) -> Result<usize, CliError> {
+    model
+        .input_names()
+        .iter()
+        .position(|n| n == name)
+        .ok_or_else(|| {
+            CliError::field(
+                path,
+                field,
+                format!(
+                    "robot `{}` has no input `{name}` (inputs: {})",
+                    model.name(),
+                    model.input_names().join(", ")
+                ),
+            )
+        })
+}
+
+pub(super) fn initial_state(
+    path: &Path,
+    spec: &ScenarioFile,
+    robot: &dyn KinematicModel,
+) -> Result<Vec<f64>, CliError> {
+    let names = robot.coordinate_names();
+    if spec.initial.q.len() != names.len() {
+        return Err(CliError::field(
+            path,
+            "initial.q",
+            format!(
+                "has {} values but robot `{}` has {} coordinates ({})",
+                spec.initial.q.len(),
+                robot.name(),
+                names.len(),
+                names.join(", ")
+            ),
+        ));
+    }
+    spec.initial
+        .q
+        .iter()
+        .zip(names)
+        .map(|(value, name)| scalar(path, &format!("initial.q ({name})"), value))
+        .collect()
+}
+
+/// Evaluates a number or constant expression, requiring a finite result.
+pub fn scalar(path: &Path, field: &str, value: &Scalar) -> Result<f64, CliError> {
+    let x = match value {
+        Scalar::Number(x) => *x,
+        Scalar::Expression(e) => {
+            evaluate_constant(e, field).map_err(|err| CliError::field(path, field, err))?
+        }
+    };
+    finite(path, field, x)
+}
+
+pub(super) fn scalars(
+    path: &Path,
+    field: &str,
+    values: &[Scalar; 3],
+) -> Result<[f64; 3], CliError> {
+    Ok([
+        scalar(path, field, &values[0])?,
+        scalar(path, field, &values[1])?,
+        scalar(path, field, &values[2])?,
+    ])
+}
+
+pub(super) fn finite(path: &Path, field: &str, x: f64) -> Result<f64, CliError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(CliError::field(
+            path,
+            field,
+            format!("is {x}; it must be a finite number"),
+        ))
+    }
+}
+
+pub(super) fn positive_finite(path: &Path, field: &str, x: f64) -> Result<f64, CliError> {
+    if x > 0.0 && x.is_finite() {
+        Ok(x)
+    } else {
+        Err(CliError::field(
+            path,
+            field,
+            format!("is {x}; it must be a positive, finite number"),
+        ))
+    }
+}
