@@ -142,7 +142,7 @@ fn cell(value: Option<&Value>, percent: bool) -> String {
         Some(Value::Number(n)) if n.is_u64() => n.to_string(),
         Some(v) => match v.as_f64() {
             Some(x) if percent => format!("{:.0}%", 100.0 * x),
-            Some(x) if x == 0.0 => "0".into(),
+            Some(0.0) => "0".into(),
             Some(x) if x.abs() >= 100.0 => format!("{x:.1}"),
             Some(x) if x.abs() >= 0.01 => format!("{x:.4}"),
             Some(x) => format!("{x:.3e}"),
