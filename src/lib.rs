@@ -49,5 +49,7 @@ pub mod prelude {
         AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot, load_robot,
     };
     pub use nullspace_objectives::{Objective, ObjectiveContext, Posture};
-    pub use nullspace_solvers::{PseudoInverse, RedundancySolver, SolveReport, VelocityProblem};
+    pub use nullspace_solvers::{
+        ClarabelQp, PseudoInverse, QpSettings, RedundancySolver, SolveReport, VelocityProblem,
+    };
 }

@@ -274,7 +274,7 @@ q = [0, 0, 0, 0, 0.5, -0.5]
         "{summary}"
     );
 
-    // Another chain of the same manifest: stop at the forearm, a 2-joint arm.
+    // Another chain of the same manifest: stop at the forearm link (q3's child frame).
     let printed = nullspace(&[
         "inspect",
         "robots/akasha/robot.toml",

@@ -65,10 +65,10 @@ pub enum Command {
     Inspect {
         /// A robot.toml manifest or a bare .urdf.
         robot: PathBuf,
-        /// Base link (bare URDF; default: the root link).
+        /// Base link (bare URDF: default the root link; manifest: replaces its base link).
         #[arg(long)]
         base: Option<String>,
-        /// Tip link (required for a bare URDF).
+        /// Tip link (required for a bare URDF; replaces a manifest's tip link).
         #[arg(long)]
         tip: Option<String>,
         /// Coordinates, comma separated (numbers or expressions such as 2*pi/3); default zeros.
@@ -82,10 +82,10 @@ pub enum Command {
     Check {
         /// A robot.toml manifest or a bare .urdf.
         robot: PathBuf,
-        /// Base link (bare URDF; default: the root link).
+        /// Base link (bare URDF: default the root link; manifest: replaces its base link).
         #[arg(long)]
         base: Option<String>,
-        /// Tip link (required for a bare URDF).
+        /// Tip link (required for a bare URDF; replaces a manifest's tip link).
         #[arg(long)]
         tip: Option<String>,
     },

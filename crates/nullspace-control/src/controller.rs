@@ -166,6 +166,11 @@ impl TrackingController {
         Ok(())
     }
 
+    /// Sets the closed form used for the safe fallback command (default damping otherwise).
+    pub fn set_fallback(&mut self, fallback: PseudoInverse) {
+        self.fallback = fallback;
+    }
+
     /// The robot model.
     pub fn model(&self) -> &Arc<dyn KinematicModel> {
         &self.model
@@ -231,6 +236,7 @@ impl TrackingController {
             q,
             kinematics: &self.data,
             period: self.period,
+            task_rows: rows,
         };
         for entry in &mut self.objectives {
             self.objective_velocity.fill(0.0);
@@ -257,6 +263,9 @@ impl TrackingController {
                 // Safe command: the closed form scaled into the bounds.
                 let mut report = self.fallback.solve(&self.problem, &mut self.command)?;
                 scale_into_bounds(&mut self.command, &self.problem.lower, &self.problem.upper);
+                // The command sent is inside the bounds; only rows may still be broken.
+                report.bound_violations = 0;
+                report.worst_bound_violation = 0.0;
                 report.status = SolveStatus::Fallback;
                 report.closed_form = false;
                 report.iterations = iterations;

@@ -48,11 +48,25 @@ impl Joint {
     }
 }
 
+/// Where a link of the chain sits: rigidly after a moving joint, or on the base link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainLink {
+    /// Link name (URDF).
+    pub name: String,
+    /// The last moving joint before the link (`None`: the link moves with the base link).
+    pub joint: Option<usize>,
+    /// Pose of the link frame in that joint's child frame (or in the base link frame).
+    pub offset: Isometry3<f64>,
+}
+
 /// A serial chain from a base link to a tip link.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     /// Moving joints, from the base outwards.
     pub joints: Vec<Joint>,
+    /// Every link on the chain, base link first, with where it is attached (for collision
+    /// geometry); may be empty for chains built by hand.
+    pub links: Vec<ChainLink>,
     /// Pose of the tip link in the last moving joint's child frame (base link frame if none).
     pub tip: Isometry3<f64>,
     /// Name of the base link.
@@ -93,12 +107,25 @@ impl Chain {
         jacobian: &mut Matrix6xX<f64>,
         first: usize,
     ) {
+        self.jacobian_columns_of(frames, tool, jacobian, first);
+    }
+
+    /// Writes the columns of the first `frames.len()` joints for a world point `point`, starting
+    /// at column `first` (the Jacobian of a point carried by the link after the last of them).
+    #[inline]
+    pub fn jacobian_columns_of(
+        &self,
+        frames: &[Isometry3<f64>],
+        point: &Vector3<f64>,
+        jacobian: &mut Matrix6xX<f64>,
+        first: usize,
+    ) {
         for (i, (joint, frame)) in self.joints.iter().zip(frames).enumerate() {
             let axis = frame.rotation * joint.axis.into_inner();
             let mut column = jacobian.column_mut(first + i);
             match joint.kind {
                 JointKind::Revolute => {
-                    let linear = axis.cross(&(tool - frame.translation.vector));
+                    let linear = axis.cross(&(point - frame.translation.vector));
                     column.fixed_rows_mut::<3>(0).copy_from(&linear);
                     column.fixed_rows_mut::<3>(3).copy_from(&axis);
                 }

@@ -16,6 +16,7 @@ mod akasha;
 mod base;
 mod chain;
 mod error;
+mod geometry;
 mod manifest;
 mod model;
 mod robot;
@@ -23,9 +24,12 @@ mod urdf;
 
 pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
-pub use chain::{Chain, Joint, JointKind};
+pub use chain::{Chain, ChainLink, Joint, JointKind};
 pub use error::KinematicsError;
-pub use manifest::{BaseSpec, JointLimitOverride, RobotManifest};
+pub use geometry::{CollisionShape, Primitive, ShapeSource};
+pub use manifest::{
+    BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
+};
 pub use model::{KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
 pub use urdf::UrdfDocument;

@@ -40,6 +40,48 @@ pub struct RobotManifest {
     /// Overrides of joint limits, by joint name.
     #[serde(default)]
     pub joint_limits: BTreeMap<String, JointLimitOverride>,
+    /// Collision geometry beyond the URDF's `<collision>` primitives.
+    #[serde(default)]
+    pub collision: CollisionSpec,
+}
+
+/// The `[collision]` table of a manifest.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionSpec {
+    /// The platform's footprint: a vertical cylinder standing on the floor, centred under the
+    /// base reference point (plus `offset`). It replaces the base link's URDF shapes.
+    pub footprint: Option<FootprintSpec>,
+    /// Capsules on chain links (for links whose URDF geometry is a mesh).
+    #[serde(default)]
+    pub capsules: Vec<CapsuleSpec>,
+}
+
+/// A platform footprint.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FootprintSpec {
+    /// Radius (m).
+    pub radius: f64,
+    /// Height (m).
+    pub height: f64,
+    /// Offset of its axis from the base reference point in the base frame (m).
+    #[serde(default)]
+    pub offset: [f64; 2],
+}
+
+/// A capsule attached to a link.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CapsuleSpec {
+    /// The link it is attached to.
+    pub link: String,
+    /// One end, in the link frame (m).
+    pub from: [f64; 3],
+    /// The other end, in the link frame (m).
+    pub to: [f64; 3],
+    /// Radius (m).
+    pub radius: f64,
 }
 
 /// The `[base]` table of a manifest.
@@ -112,6 +154,38 @@ impl RobotManifest {
             _ => Ok(()),
         };
         positive("base.max_linear_velocity", self.base.max_linear_velocity)?;
+        let size = |field: &str, value: f64| {
+            if value > 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(KinematicsError::InvalidValue {
+                    context: context.clone(),
+                    field: field.to_string(),
+                    value,
+                    expected: "a positive, finite size",
+                })
+            }
+        };
+        if let Some(footprint) = &self.collision.footprint {
+            size("collision.footprint.radius", footprint.radius)?;
+            size("collision.footprint.height", footprint.height)?;
+        }
+        for (i, capsule) in self.collision.capsules.iter().enumerate() {
+            size(&format!("collision.capsules[{i}].radius"), capsule.radius)?;
+            if capsule
+                .from
+                .iter()
+                .chain(&capsule.to)
+                .any(|x| !x.is_finite())
+            {
+                return Err(KinematicsError::InvalidValue {
+                    context: context.clone(),
+                    field: format!("collision.capsules[{i}]"),
+                    value: f64::NAN,
+                    expected: "finite end points",
+                });
+            }
+        }
         positive("base.max_angular_velocity", self.base.max_angular_velocity)?;
         for (joint, limits) in &self.joint_limits {
             positive(&format!("joint_limits.{joint}.velocity"), limits.velocity)?;

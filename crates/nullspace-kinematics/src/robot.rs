@@ -2,12 +2,12 @@
 
 use std::path::Path;
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
-use crate::manifest::RobotManifest;
+use crate::manifest::{CollisionSpec, RobotManifest};
 use crate::model::{KinematicModel, KinematicsData, Limits, check_state};
 use crate::urdf::UrdfDocument;
-use crate::{BaseKind, Chain, KinematicsError};
+use crate::{BaseKind, Chain, CollisionShape, KinematicsError, Primitive, ShapeSource};
 
 /// Immutable robot model (`Send + Sync`): base kind, arm chain, names and limits.
 ///
@@ -32,6 +32,7 @@ pub struct Robot {
     coordinates: Vec<String>,
     inputs: Vec<String>,
     limits: Limits,
+    collision: Vec<CollisionShape>,
 }
 
 impl Robot {
@@ -63,6 +64,7 @@ impl Robot {
             coordinates,
             inputs,
             limits,
+            collision: Vec::new(),
         }
     }
 
@@ -74,7 +76,10 @@ impl Robot {
         base: BaseKind,
     ) -> Result<Self, KinematicsError> {
         let chain = doc.chain(base_link, tip_link)?;
-        Ok(Robot::new(doc.robot.name.clone(), base, chain))
+        let collision = doc.collision_shapes(&chain)?;
+        let mut robot = Robot::new(doc.robot.name.clone(), base, chain);
+        robot.collision = collision;
+        Ok(robot)
     }
 
     /// Loads a robot from its manifest (`robot.toml`) and the URDF it names.
@@ -110,6 +115,7 @@ impl Robot {
             manifest.base.max_linear_velocity.unwrap_or(f64::INFINITY),
             manifest.base.max_angular_velocity.unwrap_or(f64::INFINITY),
         );
+        robot.apply_collision_spec(path, &manifest.collision)?;
         for (joint, limits) in &manifest.joint_limits {
             let context = format!("{}: joint_limits", path.display());
             robot.override_joint_limits(
@@ -202,9 +208,102 @@ impl Robot {
         Ok(())
     }
 
+    /// Collision shapes on the chain's links (URDF primitives, footprint, manifest capsules).
+    pub fn collision_shapes(&self) -> &[CollisionShape] {
+        &self.collision
+    }
+
+    /// The platform footprint declared in the manifest, if any.
+    pub fn footprint(&self) -> Option<&CollisionShape> {
+        self.collision
+            .iter()
+            .find(|s| s.source == ShapeSource::Footprint)
+    }
+
+    fn apply_collision_spec(
+        &mut self,
+        path: &Path,
+        spec: &CollisionSpec,
+    ) -> Result<(), KinematicsError> {
+        if let Some(footprint) = &spec.footprint {
+            // The footprint replaces whatever the URDF put on the base link.
+            self.collision.retain(|s| s.link != 0);
+            self.collision.push(CollisionShape {
+                link: 0,
+                origin: Isometry3::translation(
+                    footprint.offset[0],
+                    footprint.offset[1],
+                    footprint.height / 2.0,
+                ),
+                primitive: Primitive::Cylinder {
+                    radius: footprint.radius,
+                    length: footprint.height,
+                },
+                source: ShapeSource::Footprint,
+            });
+        }
+        for capsule in &spec.capsules {
+            let link = self
+                .chain
+                .links
+                .iter()
+                .position(|l| l.name == capsule.link)
+                .ok_or_else(|| KinematicsError::UnknownLink {
+                    path: path.to_path_buf(),
+                    link: capsule.link.clone(),
+                    role: "capsule link (collision.capsules)",
+                })?;
+            self.collision.push(CollisionShape::capsule_between(
+                link,
+                Vector3::from(capsule.from),
+                Vector3::from(capsule.to),
+                capsule.radius,
+            ));
+        }
+        Ok(())
+    }
+
     /// The arm chain.
     pub fn chain(&self) -> &Chain {
         &self.chain
+    }
+
+    /// World pose of chain link `link` (an index into `chain().links`) at coordinates `q`,
+    /// from kinematics `data` already computed at `q`.
+    pub fn link_pose(&self, data: &KinematicsData, q: &[f64], link: usize) -> Isometry3<f64> {
+        let link = &self.chain.links[link];
+        match link.joint {
+            None => data.base * link.offset,
+            Some(j) => {
+                let qj = q[self.base.coordinate_count() + j];
+                data.joint_frames[j] * self.chain.joints[j].motion(qj) * link.offset
+            }
+        }
+    }
+
+    /// Writes the 6 x nv Jacobian of a world point `point` rigidly attached after moving joint
+    /// `joint` (`None`: attached to the base link) into `out`: base columns, then the columns of
+    /// joints up to `joint`; later joints do not move the point.
+    pub fn point_jacobian(
+        &self,
+        data: &KinematicsData,
+        q: &[f64],
+        joint: Option<usize>,
+        point: &Vector3<f64>,
+        out: &mut Matrix6xX<f64>,
+    ) {
+        out.fill(0.0);
+        let nqb = self.base.coordinate_count();
+        self.base.jacobian_columns(&q[..nqb], point, |i, column| {
+            out.column_mut(i).copy_from_slice(&column);
+        });
+        let moving = joint.map_or(0, |j| j + 1);
+        self.chain.jacobian_columns_of(
+            &data.joint_frames[..moving],
+            point,
+            out,
+            self.base.input_count(),
+        );
     }
 
     /// A configuration in the middle of every limited range (zero where unlimited).

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::{Chain, Joint, JointKind, KinematicsError};
+use crate::{
+    Chain, ChainLink, CollisionShape, Joint, JointKind, KinematicsError, Primitive, ShapeSource,
+};
 
 /// A parsed URDF together with the file it came from (for error messages).
 #[derive(Debug, Clone)]
@@ -110,12 +112,22 @@ impl UrdfDocument {
         path.reverse();
 
         let mut joints = Vec::new();
+        let mut links = vec![ChainLink {
+            name: base_link.to_string(),
+            joint: None,
+            offset: Isometry3::identity(),
+        }];
         let mut pending = Isometry3::identity();
         for joint in path {
             let origin = pending * self.origin(joint)?;
             let kind = match joint.joint_type {
                 urdf_rs::JointType::Fixed => {
                     pending = origin;
+                    links.push(ChainLink {
+                        name: joint.child.link.clone(),
+                        joint: joints.len().checked_sub(1),
+                        offset: pending,
+                    });
                     continue;
                 }
                 urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
@@ -145,32 +157,78 @@ impl UrdfDocument {
                 max_velocity,
             });
             pending = Isometry3::identity();
+            links.push(ChainLink {
+                name: joint.child.link.clone(),
+                joint: Some(joints.len() - 1),
+                offset: pending,
+            });
         }
         Ok(Chain {
             joints,
+            links,
             tip: pending,
             base_link: base_link.to_string(),
             tip_link: tip_link.to_string(),
         })
     }
 
-    fn origin(&self, joint: &urdf_rs::Joint) -> Result<Isometry3<f64>, KinematicsError> {
-        let [x, y, z] = *joint.origin.xyz;
-        let [roll, pitch, yaw] = *joint.origin.rpy;
-        for (field, value) in [
-            ("origin xyz", x),
-            ("origin xyz", y),
-            ("origin xyz", z),
-            ("origin rpy", roll),
-            ("origin rpy", pitch),
-            ("origin rpy", yaw),
-        ] {
-            self.finite(joint, field, value)?;
+    /// The `<collision>` primitives (box, cylinder, sphere, capsule) of every link of `chain`.
+    /// Meshes are skipped: declare capsules in the manifest for links that only have meshes.
+    pub fn collision_shapes(&self, chain: &Chain) -> Result<Vec<CollisionShape>, KinematicsError> {
+        let mut shapes = Vec::new();
+        for (index, chain_link) in chain.links.iter().enumerate() {
+            let Some(link) = self.robot.links.iter().find(|l| l.name == chain_link.name) else {
+                continue;
+            };
+            for collision in &link.collision {
+                let context = format!("{}: link `{}` <collision>", self.path.display(), link.name);
+                let origin = pose(&context, &collision.origin)?;
+                let positive = |field: &str, value: f64| {
+                    if value > 0.0 && value.is_finite() {
+                        Ok(value)
+                    } else {
+                        Err(KinematicsError::InvalidValue {
+                            context: context.clone(),
+                            field: field.into(),
+                            value,
+                            expected: "a positive, finite size",
+                        })
+                    }
+                };
+                let primitive = match &collision.geometry {
+                    urdf_rs::Geometry::Box { size } => Primitive::Box {
+                        size: Vector3::new(
+                            positive("box size", size[0])?,
+                            positive("box size", size[1])?,
+                            positive("box size", size[2])?,
+                        ),
+                    },
+                    urdf_rs::Geometry::Cylinder { radius, length } => Primitive::Cylinder {
+                        radius: positive("cylinder radius", *radius)?,
+                        length: positive("cylinder length", *length)?,
+                    },
+                    urdf_rs::Geometry::Capsule { radius, length } => Primitive::Capsule {
+                        radius: positive("capsule radius", *radius)?,
+                        length: positive("capsule length", *length)?,
+                    },
+                    urdf_rs::Geometry::Sphere { radius } => Primitive::Sphere {
+                        radius: positive("sphere radius", *radius)?,
+                    },
+                    urdf_rs::Geometry::Mesh { .. } => continue,
+                };
+                shapes.push(CollisionShape {
+                    link: index,
+                    origin,
+                    primitive,
+                    source: ShapeSource::Urdf,
+                });
+            }
         }
-        Ok(Isometry3::from_parts(
-            Translation3::new(x, y, z),
-            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-        ))
+        Ok(shapes)
+    }
+
+    fn origin(&self, joint: &urdf_rs::Joint) -> Result<Isometry3<f64>, KinematicsError> {
+        pose(&self.joint_context(joint), &joint.origin)
     }
 
     fn axis(&self, joint: &urdf_rs::Joint) -> Result<Unit<Vector3<f64>>, KinematicsError> {
@@ -284,4 +342,29 @@ impl UrdfDocument {
             tip: tip.to_string(),
         }
     }
+}
+
+/// A URDF pose, required to be finite.
+fn pose(context: &str, pose: &urdf_rs::Pose) -> Result<Isometry3<f64>, KinematicsError> {
+    let values = pose
+        .xyz
+        .iter()
+        .map(|v| ("origin xyz", *v))
+        .chain(pose.rpy.iter().map(|v| ("origin rpy", *v)));
+    for (field, value) in values {
+        if !value.is_finite() {
+            return Err(KinematicsError::InvalidValue {
+                context: context.to_string(),
+                field: field.into(),
+                value,
+                expected: "a finite number",
+            });
+        }
+    }
+    let [x, y, z] = *pose.xyz;
+    let [roll, pitch, yaw] = *pose.rpy;
+    Ok(Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    ))
 }

@@ -143,6 +143,7 @@ fn random_chain() -> impl Strategy<Value = Chain> {
         }
         Chain {
             joints,
+            links: Vec::new(),
             tip,
             base_link: "base".into(),
             tip_link: "tip".into(),

@@ -221,3 +221,35 @@ fn urdf_limits_are_read_strictly() {
         "{err}"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// The Jacobian of a point carried by any link matches finite differences of that link's pose.
+    #[test]
+    fn point_jacobians_of_every_link_match_finite_differences(seed in prop::collection::vec(-2.0..2.0f64, 12), offset in prop::array::uniform3(-0.2..0.2f64)) {
+        let robot = load("pr2.urdf", "base_footprint", "r_gripper_tool_frame", BaseKind::Unicycle);
+        let q: Vec<f64> = seed.iter().copied().cycle().take(robot.nq()).collect();
+        let local = nalgebra::Vector3::from(offset);
+        let mut data = robot.new_data();
+        let mut jacobian = nalgebra::Matrix6xX::zeros(robot.nv());
+        let mut moved = vec![0.0; robot.nq()];
+        for (index, link) in robot.chain().links.iter().enumerate() {
+            robot.compute(&q, &mut data).unwrap();
+            let point = robot.link_pose(&data, &q, index) * nalgebra::Point3::from(local);
+            robot.point_jacobian(&data, &q, link.joint, &point.coords, &mut jacobian);
+            for i in 0..robot.nv() {
+                let mut displaced = |dir: f64| {
+                    let mut v = vec![0.0; robot.nv()];
+                    v[i] = dir;
+                    robot.integrate(&q, &v, 1e-6, &mut moved).unwrap();
+                    robot.compute(&moved, &mut data).unwrap();
+                    (robot.link_pose(&data, &moved, index) * nalgebra::Point3::from(local)).coords
+                };
+                let fd = (displaced(1.0) - displaced(-1.0)) / 2e-6;
+                let error = (jacobian.fixed_view::<3, 1>(0, i) - fd).amax();
+                prop_assert!(error < 1e-6, "link {} input {i}: {error:e}", link.name);
+            }
+        }
+    }
+}

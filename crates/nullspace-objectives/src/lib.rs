@@ -6,8 +6,12 @@
 
 #![warn(missing_docs)]
 
+mod collision;
+mod manipulability;
 mod posture;
 
+pub use collision::{Body, CollisionScene, Obstacle, ObstacleShape, Proximity};
+pub use manipulability::ManipulabilityGradient;
 pub use posture::{Posture, PostureTarget};
 
 use nalgebra::DVector;
@@ -24,6 +28,8 @@ pub struct ObjectiveContext<'a> {
     pub kinematics: &'a KinematicsData,
     /// Control period `T0` in seconds.
     pub period: f64,
+    /// Rows of the task (3: position, 6: pose); the Jacobian's first `task_rows` rows.
+    pub task_rows: usize,
 }
 
 /// Why an objective could not be built or evaluated.
@@ -52,6 +58,36 @@ pub enum ObjectiveError {
         field: String,
         /// The value.
         value: f64,
+    },
+    /// An obstacle has a non-finite pose or a size that is not positive.
+    #[error("obstacle `{obstacle}`: {field} is {value}; sizes must be positive and poses finite")]
+    InvalidObstacle {
+        /// The obstacle.
+        obstacle: String,
+        /// The field at fault.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// An objective needs something the robot does not have (a mobile base, a footprint).
+    #[error("objective `{objective}`: {message}")]
+    Unsupported {
+        /// The objective.
+        objective: String,
+        /// What is missing.
+        message: String,
+    },
+    /// A parameter is outside its range.
+    #[error("objective `{objective}`: {field} is {value}; {expected}")]
+    InvalidParameter {
+        /// The objective.
+        objective: String,
+        /// The parameter.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// What is expected.
+        expected: &'static str,
     },
     /// Kinematics failed (wrong sizes).
     #[error(transparent)]

@@ -31,7 +31,7 @@ pub struct PostureTarget {
 /// let q = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
 /// let mut data = model.new_data();
 /// model.compute(&q, &mut data).unwrap();
-/// let ctx = ObjectiveContext { model: &model, q: &q, kinematics: &data, period: 0.1 };
+/// let ctx = ObjectiveContext { model: &model, q: &q, kinematics: &data, period: 0.1, task_rows: 3 };
 /// let mut v0 = DVector::zeros(5);
 /// posture.preferred_velocity(&ctx, &mut v0).unwrap();
 /// assert!((v0[3] - 0.22).abs() < 1e-12); // inputs u, w, q1, q2, q3
@@ -140,6 +140,7 @@ mod tests {
             q,
             kinematics: &data,
             period: 0.1,
+            task_rows: 3,
         };
         let mut out = DVector::zeros(model.nv());
         posture.preferred_velocity(&ctx, &mut out).unwrap();

@@ -1,4 +1,4 @@
-//! Small dense kernels that work in caller-owned buffers.
+//! Small dense kernels that work in caller-owned buffers (public for other crates of the workspace).
 //!
 //! nalgebra's decompositions take their matrix by value and drop it when they fail, so they
 //! cannot be reused step after step without allocating. The task Gram matrix is at most 6 x 6,
@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 ///
 /// Returns `false`, leaving `a` partly overwritten, when a pivot is not positive (the matrix is
 /// not numerically positive definite).
-pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, inverse_diagonal: &mut DVector<f64>) -> bool {
+pub fn cholesky_in_place(a: &mut DMatrix<f64>, inverse_diagonal: &mut DVector<f64>) -> bool {
     let n = a.nrows();
     let l = a.as_mut_slice();
     for j in 0..n {
@@ -38,7 +38,7 @@ pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, inverse_diagonal: &mut DVe
 }
 
 /// Solves `L L^T x = x` in place with the factor and inverse diagonal of [`cholesky_in_place`].
-pub(crate) fn cholesky_solve_in_place(
+pub fn cholesky_solve_in_place(
     l: &DMatrix<f64>,
     inverse_diagonal: &DVector<f64>,
     x: &mut DVector<f64>,
@@ -67,7 +67,7 @@ pub(crate) fn cholesky_solve_in_place(
 /// `|L^-1|_F^2 <= m |L^-1|_2^2` the bound is never below `lambda_min / m`: tight enough to
 /// decide cheaply that no damping is needed, whatever the spread of the other eigenvalues.
 /// `L^-1` is formed column by column by forward substitution (m^3 / 6 flops), in `scratch`.
-pub(crate) fn min_eigenvalue_lower_bound(
+pub fn min_eigenvalue_lower_bound(
     l: &DMatrix<f64>,
     inverse_diagonal: &DVector<f64>,
     scratch: &mut DVector<f64>,
@@ -89,7 +89,7 @@ pub(crate) fn min_eigenvalue_lower_bound(
 }
 
 /// Writes `J M^-1 J^T` (m x m) for the m x n matrix `J` and weights `w` (`None`: all ones).
-pub(crate) fn weighted_gram(
+pub fn weighted_gram(
     jacobian: &DMatrix<f64>,
     weights: Option<&DVector<f64>>,
     gram: &mut DMatrix<f64>,
@@ -121,7 +121,7 @@ pub(crate) fn weighted_gram(
 ///
 /// `a` is destroyed (it ends up nearly diagonal). Converges quadratically; for the m <= 6 task
 /// Gram matrices a handful of sweeps reach rounding.
-pub(crate) fn min_eigenvalue_in_place(a: &mut DMatrix<f64>) -> f64 {
+pub fn min_eigenvalue_in_place(a: &mut DMatrix<f64>) -> f64 {
     let n = a.nrows();
     if n == 0 {
         return f64::INFINITY;

@@ -57,12 +57,14 @@ pub enum SolverError {
     #[error("QP setup: {0}")]
     QpSetup(String),
     /// A solver setting is out of range.
-    #[error("solver setting `{field}` is {value}; it must be positive and finite")]
+    #[error("solver setting `{field}` is {value}; {expected}")]
     InvalidSetting {
         /// The setting.
         field: &'static str,
         /// Its value.
         value: f64,
+        /// What is expected.
+        expected: &'static str,
     },
 }
 

@@ -8,8 +8,9 @@
 
 #![warn(missing_docs)]
 
-mod dense;
+pub mod dense;
 mod error;
+mod polish;
 mod problem;
 mod pseudo_inverse;
 mod qp;

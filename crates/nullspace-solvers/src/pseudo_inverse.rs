@@ -90,6 +90,12 @@ impl PseudoInverse {
         self.damping
     }
 
+    /// The task multipliers `y` of the last solve: `v = v0 + M^-1 J^T y` (damped when the report
+    /// says so), the Lagrange multipliers of `J v = b`.
+    pub fn task_multipliers(&self) -> &DVector<f64> {
+        &self.task_rhs
+    }
+
     /// Indices of the inputs whose bounds the last answer broke.
     pub fn violated_bounds(&self) -> &[usize] {
         &self.violated

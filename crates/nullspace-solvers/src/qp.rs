@@ -7,6 +7,7 @@ use clarabel::solver::{
 };
 use nalgebra::DVector;
 
+use crate::polish::Polisher;
 use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::{
     Damping, PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
@@ -34,7 +35,7 @@ pub struct QpSettings {
 impl Default for QpSettings {
     fn default() -> Self {
         QpSettings {
-            rho: 1e8,
+            rho: 1e6,
             hard: false,
             fast_path: true,
             max_iter: 50,
@@ -75,7 +76,9 @@ impl Shape {
 /// and row. Otherwise one Clarabel solver, built for the problem's shape, is updated in place
 /// (`update_P`, `update_q`, `update_A`, `update_b`; presolve off) and re-solved. Solutions are
 /// projected onto the box `lo <= v <= hi` to remove interior-point tolerance (at most the
-/// solver's feasibility tolerance). `Solved` and `AlmostSolved` give a command; any other
+/// solver's feasibility tolerance), then polished: with the active bounds read from Clarabel's
+/// answer fixed, the closed form of the rest gives the exact optimum whenever the task is
+/// feasible and the KKT signs hold (no `O(1/rho)` bias from the slack). `Solved` and `AlmostSolved` give a command; any other
 /// Clarabel status is a [`SolverError::QpFailed`] carrying it.
 ///
 /// ```
@@ -100,6 +103,7 @@ pub struct ClarabelQp {
     b: Vec<f64>,
     violated: Vec<usize>,
     row_values: DVector<f64>,
+    polisher: Polisher,
 }
 
 impl Default for ClarabelQp {
@@ -134,6 +138,7 @@ impl ClarabelQp {
             b: Vec::new(),
             violated: Vec::new(),
             row_values: DVector::zeros(0),
+            polisher: Polisher::default(),
         }
     }
 
@@ -144,22 +149,39 @@ impl ClarabelQp {
 
     /// Checks the settings, naming the field at fault.
     pub fn validate_settings(settings: &QpSettings) -> Result<(), SolverError> {
+        let finite_positive = "it must be positive and finite";
         let checks = [
             (
                 "rho",
                 settings.rho,
                 settings.rho > 0.0 && settings.rho.is_finite(),
+                finite_positive,
             ),
-            ("time_limit", settings.time_limit, settings.time_limit > 0.0),
+            (
+                "time_limit",
+                settings.time_limit,
+                settings.time_limit > 0.0,
+                "it must be positive seconds (inf for none)",
+            ),
             (
                 "unbounded",
                 settings.unbounded,
                 settings.unbounded > 0.0 && settings.unbounded.is_finite(),
+                finite_positive,
             ),
-            ("max_iter", settings.max_iter as f64, settings.max_iter > 0),
+            (
+                "max_iter",
+                settings.max_iter as f64,
+                settings.max_iter > 0,
+                "it must be at least 1",
+            ),
         ];
-        match checks.iter().find(|(_, _, ok)| !ok) {
-            Some(&(field, value, _)) => Err(SolverError::InvalidSetting { field, value }),
+        match checks.iter().find(|(_, _, ok, _)| !ok) {
+            Some(&(field, value, _, expected)) => Err(SolverError::InvalidSetting {
+                field,
+                value,
+                expected,
+            }),
             None => Ok(()),
         }
     }
@@ -331,7 +353,14 @@ impl RedundancySolver for ClarabelQp {
         for (i, vi) in v.iter_mut().enumerate() {
             *vi = solution.x[i].clamp(problem.lower[i], problem.upper[i]);
         }
-        let slack_norm = if shape.hard {
+        let polished = match self.polisher.polish(problem, v) {
+            Some(exact) => {
+                v.copy_from(exact);
+                true
+            }
+            None => false,
+        };
+        let slack_norm = if shape.hard || polished {
             0.0
         } else {
             solution.x[n..].iter().map(|s| s * s).sum::<f64>().sqrt()

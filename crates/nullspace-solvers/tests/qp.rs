@@ -41,7 +41,9 @@ proptest! {
     ) {
         let mut p = random_problem(m, m + extra, &values);
         let mut closed = DVector::zeros(p.inputs());
-        PseudoInverse::default().solve(&p, &mut closed).unwrap();
+        let closed_report = PseudoInverse::default().solve(&p, &mut closed).unwrap();
+        // Near a singularity the closed form is damped and no longer the QP optimum.
+        prop_assume!(closed_report.status == SolveStatus::Solved);
         // Finite bounds well outside the answer: present in the QP, but inactive.
         let wide = closed.amax() * 10.0 + 1.0;
         p.lower.fill(-wide);

@@ -175,11 +175,27 @@ pub fn table(summaries: &[(String, Value)]) -> String {
 
 /// Runs every solver, then writes all folders, `comparison.json` and `comparison.md` at once.
 pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
-    let solvers = if options.solvers.is_empty() {
+    let requested = if options.solvers.is_empty() {
         vec!["pseudo-inverse".to_string(), "qp".to_string()]
     } else {
         options.solvers.clone()
     };
+    // One folder per solver, named as the summary names it (`pinv` is `pseudo-inverse`).
+    let mut solvers: Vec<String> = Vec::with_capacity(requested.len());
+    for name in requested {
+        let canonical = if name == "pinv" {
+            "pseudo-inverse".to_string()
+        } else {
+            name
+        };
+        if solvers.contains(&canonical) {
+            return Err(CliError::Option {
+                option: "--solvers",
+                message: format!("`{canonical}` is listed twice"),
+            });
+        }
+        solvers.push(canonical);
+    }
     let mut results: Vec<(String, RunResult)> = Vec::with_capacity(solvers.len());
     for solver in &solvers {
         let run = RunOptions {
@@ -228,9 +244,8 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{scenario}-compare")));
     output::write_all(&dir, &all)?;
     Ok(format!(
-        "{scenario} — {}\n\n{markdown}\nwrote {} ({} folders, comparison.json, comparison.md)\n",
+        "{scenario} — {}\n\n{markdown}\nwrote {} (one folder per solver, comparison.json, comparison.md)\n",
         solvers.join(" vs "),
-        dir.display(),
-        solvers.len()
+        dir.display()
     ))
 }

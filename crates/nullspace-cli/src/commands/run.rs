@@ -90,7 +90,8 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
         plant: scenario.plant.name().to_string(),
         task: task.kind().name().to_string(),
         period: scenario.spec.period,
-        duration: steps as f64 * scenario.spec.period,
+        // Rounded to the nanosecond so that 3 x 0.1 s reads 0.3 s.
+        duration: (steps as f64 * scenario.spec.period * 1e9).round() / 1e9,
         steps,
         metrics,
     };

@@ -150,6 +150,7 @@ impl Scenario {
         let solver = self.solver()?;
         let mut controller = TrackingController::new(model.clone(), task, spec.period, solver)
             .map_err(|e| CliError::field(path, "period", e))?;
+        controller.set_fallback(self.fallback());
         controller
             .set_position_limit_gain(spec.limits.position_gain)
             .map_err(|e| CliError::field(path, "limits.position_gain", e))?;
@@ -232,6 +233,7 @@ impl Scenario {
         if self.spec.solver != "qp" {
             return Ok(Box::new(PseudoInverse::with_damping(damping)));
         }
+        // [qp] is only read when the QP runs.
         let qp = &self.spec.qp;
         let settings = QpSettings {
             rho: qp.rho,
@@ -241,15 +243,27 @@ impl Scenario {
             time_limit: qp.time_limit,
             ..QpSettings::default()
         };
-        if let Err(SolverError::InvalidSetting { field, value }) =
-            ClarabelQp::validate_settings(&settings)
+        if let Err(SolverError::InvalidSetting {
+            field,
+            value,
+            expected,
+        }) = ClarabelQp::validate_settings(&settings)
         {
             return Err(CliError::field(
                 &self.path,
                 format!("qp.{field}"),
-                format!("is {value}; it must be positive and finite"),
+                format!("is {value}; {expected}"),
             ));
         }
         Ok(Box::new(ClarabelQp::with_damping(settings, damping)))
+    }
+
+    /// The closed form with the scenario's damping, for the controller's safe fallback.
+    fn fallback(&self) -> PseudoInverse {
+        let settings = &self.spec.pseudo_inverse;
+        PseudoInverse::with_damping(Damping {
+            epsilon: settings.epsilon,
+            lambda_max: settings.lambda_max,
+        })
     }
 }

@@ -1,0 +1,106 @@
+//! Active-set polishing: turn an interior-point answer into the exact optimum.
+//!
+//! Clarabel's answer is accurate to its tolerances, and the task slack biases it by
+//! `O(1/rho)`. When the task is feasible, the exact optimum solves an equality-constrained
+//! problem once the active bounds are known: fix each active input at its bound, solve the
+//! rest in closed form, and accept the result only if it keeps every bound and row and its
+//! bound multipliers have the right sign (the KKT conditions). Otherwise the interior-point
+//! answer stands.
+
+use nalgebra::DVector;
+
+use crate::{PseudoInverse, RedundancySolver, SolveStatus, VelocityProblem};
+
+/// Reusable buffers for polishing (sized on first use).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Polisher {
+    reduced: Option<VelocityProblem>,
+    closed_form: PseudoInverse,
+    candidate: DVector<f64>,
+    row_values: DVector<f64>,
+}
+
+impl Polisher {
+    /// The exact optimum near `approximate`, if the active set read from it is optimal.
+    pub(crate) fn polish(
+        &mut self,
+        problem: &VelocityProblem,
+        approximate: &DVector<f64>,
+    ) -> Option<&DVector<f64>> {
+        let n = problem.inputs();
+        let near = |value: f64, bound: f64| {
+            bound.is_finite() && (value - bound).abs() <= 1e-6 * (1.0 + bound.abs())
+        };
+        // Rows that bind would need their own active set: leave those answers to Clarabel.
+        if !problem.constraint_bound.is_empty() {
+            if self.row_values.len() != problem.constraint_bound.len() {
+                self.row_values = DVector::zeros(problem.constraint_bound.len());
+            }
+            self.row_values.copy_from(&problem.constraint_bound);
+            self.row_values
+                .gemv(1.0, &problem.constraint_matrix, approximate, -1.0);
+            if self.row_values.iter().any(|&r| r > -1e-6) {
+                return None;
+            }
+        }
+        let reduced = match &mut self.reduced {
+            Some(r) if r.jacobian.shape() == problem.jacobian.shape() => r,
+            slot => slot.insert(VelocityProblem::new(problem.task_rows(), n)),
+        };
+        reduced.jacobian.copy_from(&problem.jacobian);
+        reduced.task_velocity.copy_from(&problem.task_velocity);
+        reduced.preferred.copy_from(&problem.preferred);
+        reduced.weights.copy_from(&problem.weights);
+        for i in 0..n {
+            let bound = if near(approximate[i], problem.upper[i]) {
+                problem.upper[i]
+            } else if near(approximate[i], problem.lower[i]) {
+                problem.lower[i]
+            } else {
+                continue;
+            };
+            // Fixing v_i = bound: move its column to the right-hand side, and with a zero
+            // column the closed form returns v_i = v0_i = bound.
+            reduced
+                .task_velocity
+                .axpy(-bound, &problem.jacobian.column(i), 1.0);
+            reduced.jacobian.column_mut(i).fill(0.0);
+            reduced.preferred[i] = bound;
+        }
+        if self.candidate.len() != n {
+            self.candidate = DVector::zeros(n);
+        }
+        let report = self.closed_form.solve(reduced, &mut self.candidate).ok()?;
+        if report.status != SolveStatus::Solved {
+            return None;
+        }
+        let tolerance = 1e-12;
+        let multipliers = self.closed_form.task_multipliers();
+        for i in 0..n {
+            let v = self.candidate[i];
+            if v > problem.upper[i] + tolerance || v < problem.lower[i] - tolerance {
+                return None;
+            }
+            // KKT: M (v - v0) - J^T y + mu_upper - mu_lower = 0 with mu >= 0.
+            let pull = problem.jacobian.column(i).dot(multipliers)
+                - problem.weights[i] * (v - problem.preferred[i]);
+            let at_upper =
+                reduced.jacobian.column(i).iter().all(|&x| x == 0.0) && v == problem.upper[i];
+            let at_lower =
+                reduced.jacobian.column(i).iter().all(|&x| x == 0.0) && v == problem.lower[i];
+            let scale = 1e-7 * (1.0 + pull.abs());
+            if (at_upper && pull < -scale) || (at_lower && pull > scale) {
+                return None;
+            }
+        }
+        if !problem.constraint_bound.is_empty() {
+            self.row_values.copy_from(&problem.constraint_bound);
+            self.row_values
+                .gemv(1.0, &problem.constraint_matrix, &self.candidate, -1.0);
+            if self.row_values.iter().any(|&r| r > tolerance) {
+                return None;
+            }
+        }
+        Some(&self.candidate)
+    }
+}
