@@ -2,9 +2,9 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DVector, Isometry3, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
-use nullspace_objectives::{Objective, ObjectiveContext};
+use nullspace_objectives::{Constraint, Objective, ObjectiveContext};
 use nullspace_solvers::{
     PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
     VelocityProblem,
@@ -22,6 +22,13 @@ pub struct StepOutcome {
     pub error: Vector6<f64>,
     /// Why the solver failed, when the command is the safe fallback instead of its answer.
     pub failure: Option<QpFailure>,
+}
+
+/// A constraint with its own block of rows, so that writing it allocates nothing.
+struct ConstraintBlock {
+    constraint: Box<dyn Constraint>,
+    rows: DMatrix<f64>,
+    bounds: DVector<f64>,
 }
 
 /// An objective with its weight `H_i` in `v0 = sum_i H_i objective_i`.
@@ -60,6 +67,7 @@ pub struct TrackingController {
     solver: Box<dyn RedundancySolver>,
     fallback: PseudoInverse,
     objectives: Vec<WeightedObjective>,
+    constraints: Vec<ConstraintBlock>,
     data: KinematicsData,
     problem: VelocityProblem,
     objective_velocity: DVector<f64>,
@@ -90,6 +98,7 @@ impl TrackingController {
             solver,
             fallback: PseudoInverse::default(),
             objectives: Vec::new(),
+            constraints: Vec::new(),
         })
     }
 
@@ -109,6 +118,19 @@ impl TrackingController {
         self.objectives
             .push(WeightedObjective { weight, objective });
         Ok(())
+    }
+
+    /// Adds a constraint (rows `G v <= h`; the QP enforces them, the closed form reports them).
+    /// The problem grows by its `max_rows()` rows here, once.
+    pub fn add_constraint(&mut self, constraint: Box<dyn Constraint>) {
+        let (rows, nv) = (constraint.max_rows(), self.model.nv());
+        self.constraints.push(ConstraintBlock {
+            constraint,
+            rows: DMatrix::zeros(rows, nv),
+            bounds: DVector::zeros(rows),
+        });
+        let total = self.constraints.iter().map(|c| c.bounds.len()).sum();
+        self.problem.set_constraint_rows(total);
     }
 
     /// Sets the input weights `M` of `1/2 (v - v0)^T M (v - v0)` (default ones).
@@ -246,6 +268,23 @@ impl TrackingController {
             self.problem
                 .preferred
                 .axpy(entry.weight, &self.objective_velocity, 1.0);
+        }
+
+        let mut offset = 0;
+        for block in &mut self.constraints {
+            block
+                .constraint
+                .write_rows(&ctx, &mut block.rows, &mut block.bounds)?;
+            let rows = block.bounds.len();
+            self.problem
+                .constraint_matrix
+                .rows_mut(offset, rows)
+                .copy_from(&block.rows);
+            self.problem
+                .constraint_bound
+                .rows_mut(offset, rows)
+                .copy_from(&block.bounds);
+            offset += rows;
         }
 
         // The previous command is still in `self.command`: acceleration bounds start from it.

@@ -32,6 +32,8 @@ pub struct SimulationLog {
     pub error: Vec<[f64; 6]>,
     /// Manipulability of the task rows.
     pub manipulability: Vec<f64>,
+    /// Smallest signed distance between robot bodies and obstacles (empty without obstacles).
+    pub clearance: Vec<f64>,
     /// Wall time of the control step (kinematics, law, objectives, solver) in microseconds.
     pub solve_us: Vec<f64>,
     /// Whether the closed form answered.
@@ -59,6 +61,8 @@ pub struct StepRecord<'a> {
     pub outcome: &'a StepOutcome,
     /// Manipulability of the task rows at `q(k)`.
     pub manipulability: f64,
+    /// Clearance to obstacles at `q(k)`, when obstacles are monitored.
+    pub clearance: Option<f64>,
     /// Wall time of the control step in microseconds.
     pub solve_us: f64,
 }
@@ -78,6 +82,7 @@ impl SimulationLog {
             hd: Vec::with_capacity(rows),
             error: Vec::with_capacity(rows),
             manipulability: Vec::with_capacity(rows),
+            clearance: Vec::new(),
             solve_us: Vec::with_capacity(rows),
             closed_form: Vec::with_capacity(rows),
             damping: Vec::with_capacity(rows),
@@ -97,6 +102,9 @@ impl SimulationLog {
         self.hd.push(record.desired.translation.vector.into());
         self.error.push(record.outcome.error.into());
         self.manipulability.push(record.manipulability);
+        if let Some(clearance) = record.clearance {
+            self.clearance.push(clearance);
+        }
         self.solve_us.push(record.solve_us);
         self.closed_form.push(report.closed_form);
         self.damping.push(report.damping);
@@ -136,7 +144,7 @@ impl SimulationLog {
     }
 
     /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
-    /// for pose tasks), `manipulability`, `solve_us`, `slack`, `closed_form` and `fallback` (0/1);
+    /// for pose tasks), `manipulability`, `clearance` (with obstacles), `solve_us`, `slack`, `closed_form` and `fallback` (0/1);
     /// values in Rust's shortest round-trip form.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
@@ -149,13 +157,12 @@ impl SimulationLog {
         if pose {
             header.extend(["e.rx", "e.ry", "e.rz"].iter().map(|s| s.to_string()));
         }
-        for column in [
-            "manipulability",
-            "solve_us",
-            "slack",
-            "closed_form",
-            "fallback",
-        ] {
+        let obstacles = !self.clearance.is_empty();
+        header.push("manipulability".into());
+        if obstacles {
+            header.push("clearance".into());
+        }
+        for column in ["solve_us", "slack", "closed_form", "fallback"] {
             header.push(column.into());
         }
         writeln!(out, "{}", header.join(","))?;
@@ -181,6 +188,9 @@ impl SimulationLog {
                 self.error[k][3..].iter().for_each(|&x| put(x));
             }
             put(self.manipulability[k]);
+            if obstacles {
+                put(self.clearance[k]);
+            }
             put(self.solve_us[k]);
             put(self.slack[k]);
             put(f64::from(u8::from(self.closed_form[k])));

@@ -125,7 +125,10 @@ impl Metrics {
             orientation_error: orientation.map(|o| error_stats(&o, settle_steps, settle_time)),
             limits: limit_stats(log, limits),
             manipulability: min_mean(&log.manipulability),
-            clearance: Clearance { min: None },
+            clearance: Clearance {
+                min: (!log.clearance.is_empty())
+                    .then(|| log.clearance.iter().copied().fold(f64::INFINITY, f64::min)),
+            },
             solve_time_us: timing(&log.solve_us),
             closed_form_share: share(&log.closed_form),
             damped_steps: log.damping.iter().filter(|&&d| d > 0.0).count(),

@@ -2,6 +2,9 @@
 
 use std::time::Instant;
 
+use std::sync::Arc;
+
+use nullspace_objectives::{CollisionScene, Proximity};
 use nullspace_solvers::Manipulability;
 
 use crate::log::StepRecord;
@@ -21,7 +24,11 @@ pub struct Simulation {
     plant: Plant,
     steps: usize,
     manipulability: Manipulability,
+    scene: Option<(Arc<CollisionScene>, Vec<Proximity>)>,
 }
+
+/// How far the clearance monitor looks (m); farther obstacles read as this distance.
+pub const CLEARANCE_HORIZON: f64 = 100.0;
 
 impl Simulation {
     /// A simulation of `duration` seconds.
@@ -47,7 +54,14 @@ impl Simulation {
             plant,
             steps,
             manipulability: Manipulability::default(),
+            scene: None,
         })
+    }
+
+    /// Logs the clearance between the robot bodies and the obstacles of `scene` at every step.
+    pub fn monitor_clearance(&mut self, scene: Arc<CollisionScene>) {
+        let capacity = scene.pairs();
+        self.scene = Some((scene, Vec::with_capacity(capacity)));
     }
 
     /// Number of control periods.
@@ -92,7 +106,16 @@ impl Simulation {
             let manipulability = self
                 .manipulability
                 .compute(&self.controller.problem().jacobian);
+            let clearance = self.scene.as_mut().and_then(|(scene, scratch)| {
+                scene.clearance(
+                    self.controller.kinematics(),
+                    self.plant.state(),
+                    CLEARANCE_HORIZON,
+                    scratch,
+                )
+            });
             let record = StepRecord {
+                clearance,
                 t,
                 actual: &actual,
                 desired: &desired_now,

@@ -7,12 +7,20 @@
 #![warn(missing_docs)]
 
 mod collision;
+mod constraint;
+mod joint_limits;
 mod manipulability;
+mod platform;
 mod posture;
+mod repulsion;
 
 pub use collision::{Body, CollisionScene, Obstacle, ObstacleShape, Proximity};
+pub use constraint::{CollisionDamper, Constraint};
+pub use joint_limits::JointLimitAvoidance;
 pub use manipulability::ManipulabilityGradient;
+pub use platform::PlatformAvoidance;
 pub use posture::{Posture, PostureTarget};
+pub use repulsion::{BodyRepulsion, Distances};
 
 use nalgebra::DVector;
 use nullspace_kinematics::{KinematicModel, KinematicsData, KinematicsError};

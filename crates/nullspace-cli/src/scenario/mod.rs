@@ -9,18 +9,18 @@ use std::sync::Arc;
 use crate::{CliError, overrides};
 use nullspace_control::{Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
-use nullspace_objectives::Posture;
 use nullspace_solvers::{
     ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
+mod objectives;
 mod spec;
 mod trajectory;
 mod values;
 
 pub use spec::*;
 pub use values::scalar;
-use values::{finite, initial_state, input_index, positive_finite};
+use values::{initial_state, input_index, positive_finite};
 
 /// A scenario read, overridden and validated, with its robot loaded.
 pub struct Scenario {
@@ -178,40 +178,13 @@ impl Scenario {
                 .set_input_weights(&weights)
                 .map_err(|e| CliError::field(path, "input_weights", e))?;
         }
-        for (index, objective) in spec.objectives.iter().enumerate() {
-            let ObjectiveSpec::Posture {
-                weight,
-                targets,
-                gains,
-            } = objective;
-            let field = format!("objectives[{index}]");
-            finite(path, &format!("{field}.weight"), *weight)?;
-            let mut resolved = Vec::new();
-            for (coordinate, target) in targets {
-                let target = scalar(path, &format!("{field}.targets.{coordinate}"), target)?;
-                let gain = gains.get(coordinate).copied().unwrap_or(1.0);
-                finite(path, &format!("{field}.gains.{coordinate}"), gain)?;
-                resolved.push((coordinate.as_str(), target, gain));
-            }
-            if let Some(name) = gains.keys().find(|k| !targets.contains_key(*k)) {
-                return Err(CliError::field(
-                    path,
-                    format!("{field}.gains.{name}"),
-                    "has a gain but no target",
-                ));
-            }
-            let posture = Posture::new(model.as_ref(), &resolved)
-                .map_err(|e| CliError::field(path, &field, e))?;
-            controller
-                .add_objective(*weight, Box::new(posture))
-                .map_err(|e| CliError::field(path, &field, e))?;
-        }
+        let scene = self.add_objectives(&mut controller)?;
         let trajectory = self.trajectory(kind)?;
         let actuator = Actuator {
             saturate: spec.actuator.saturate,
             time_constant: spec.actuator.time_constant,
         };
-        Simulation::new(
+        let mut simulation = Simulation::new(
             controller,
             trajectory,
             self.plant,
@@ -219,7 +192,11 @@ impl Scenario {
             &self.q0,
             spec.duration,
         )
-        .map_err(|source| CliError::control(path, source))
+        .map_err(|source| CliError::control(path, source))?;
+        if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
+            simulation.monitor_clearance(scene);
+        }
+        Ok(simulation)
     }
 
     fn solver(&self) -> Result<Box<dyn RedundancySolver>, CliError> {

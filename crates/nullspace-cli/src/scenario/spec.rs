@@ -48,6 +48,12 @@ pub struct ScenarioFile {
     /// Secondary objectives.
     #[serde(default)]
     pub objectives: Vec<ObjectiveSpec>,
+    /// Static obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Collision constraints for the QP.
+    #[serde(default)]
+    pub collision: CollisionConstraintSpec,
     /// Limit handling.
     #[serde(default)]
     pub limits: LimitSpec,
@@ -140,6 +146,126 @@ pub enum ObjectiveSpec {
         #[serde(default)]
         gains: BTreeMap<String, f64>,
     },
+    /// `v0 = gain * grad w(q)` on the arm joints.
+    Manipulability {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Gain on the gradient.
+        #[serde(default = "one")]
+        gain: f64,
+    },
+    /// A smooth push away from joint position limits.
+    JointLimits {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Push at a limit (rad/s).
+        #[serde(default = "one")]
+        gain: f64,
+        /// Half-width of the quiet middle band, as a fraction of the half range.
+        #[serde(default = "half")]
+        threshold: f64,
+    },
+    /// The paper's platform obstacle avoidance `[u_obs, w_obs]`.
+    PlatformAvoidance {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// `k_u` (m/s).
+        #[serde(default = "one")]
+        linear_gain: f64,
+        /// `k_w` (rad/s).
+        #[serde(default = "one")]
+        angular_gain: f64,
+        /// Distance (m) below which obstacles are felt.
+        influence_distance: f64,
+        /// Distance (m) to keep.
+        #[serde(default)]
+        safety_distance: f64,
+    },
+    /// Repulsion of every robot body through its closest point's Jacobian.
+    BodyRepulsion {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Push (m/s) at the safety distance.
+        #[serde(default = "one")]
+        gain: f64,
+        /// Distance (m) below which obstacles are felt.
+        influence_distance: f64,
+        /// Distance (m) to keep.
+        #[serde(default)]
+        safety_distance: f64,
+    },
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+/// `[[obstacles]]`: static obstacles.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A vertical cylinder standing on the floor.
+    Cylinder {
+        /// Name (default `obstacle N`).
+        name: Option<String>,
+        /// Axis position `(x, y)` on the floor (m).
+        position: [f64; 2],
+        /// Radius (m).
+        radius: f64,
+        /// Height (m).
+        #[serde(default = "one")]
+        height: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Name.
+        name: Option<String>,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A box.
+    Box {
+        /// Name.
+        name: Option<String>,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Side lengths (m).
+        size: [f64; 3],
+        /// Orientation roll, pitch, yaw (rad).
+        #[serde(default)]
+        rpy: [f64; 3],
+    },
+}
+
+/// `[collision]`: velocity-damper constraints for the QP (the closed form reports breaks).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CollisionConstraintSpec {
+    /// Add one row per robot body and obstacle.
+    pub enabled: bool,
+    /// Distance (m) below which a pair gets an active row.
+    pub influence_distance: f64,
+    /// Distance (m) that may not be crossed.
+    pub safety_distance: f64,
+    /// Largest approach speed `xi` (m/s).
+    pub gain: f64,
+}
+
+impl Default for CollisionConstraintSpec {
+    fn default() -> Self {
+        CollisionConstraintSpec {
+            enabled: false,
+            influence_distance: 0.3,
+            safety_distance: 0.02,
+            gain: 0.5,
+        }
+    }
 }
 
 fn one() -> f64 {

@@ -1,0 +1,121 @@
+//! Obstacle avoidance by the platform, in the paper's form `v0 = [u_obs, w_obs, 0, ...]`.
+
+use std::sync::Arc;
+
+use nalgebra::DVector;
+use nullspace_kinematics::{BaseKind, KinematicModel};
+
+use crate::repulsion::Distances;
+use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximity};
+
+/// The platform backs off from and turns away from nearby obstacles.
+///
+/// For every platform body (the footprint) within the influence distance `d_i` of an
+/// obstacle, with `d` the distance, `beta` the bearing of the obstacle's closest point seen
+/// from the base reference point (0 ahead, positive to the left) and
+/// `rho = ((d_i - d) / (d_i - d_s))^2`:
+///
+/// ```text
+/// u_obs = -k_u * rho * cos(beta)                        (back off from what is ahead)
+/// w_obs = -k_w * rho * side * (1 + cos(beta)) / 2       (turn away from the obstacle's side)
+/// ```
+///
+/// summed over obstacles. `side` is +1 when the obstacle lies to the left of the tool point
+/// (seen along the platform's heading) and -1 when it lies to the right: the platform passes
+/// each obstacle on the side away from the tool, so the arm never reaches across it and a
+/// unicycle, which cannot side-step, turns early enough. The turn is strongest for obstacles
+/// ahead and fades for obstacles behind; everything fades to zero, with zero slope, at `d_i`.
+/// An omnidirectional base also gets the sideways part `vy_obs = -k_u * rho * side`.
+pub struct PlatformAvoidance {
+    scene: Arc<CollisionScene>,
+    distances: Distances,
+    linear_gain: f64,
+    angular_gain: f64,
+    proximities: Vec<Proximity>,
+}
+
+impl PlatformAvoidance {
+    /// Platform avoidance over `scene` with gains `k_u` (m/s) and `k_w` (rad/s).
+    pub fn new(
+        scene: Arc<CollisionScene>,
+        distances: Distances,
+        linear_gain: f64,
+        angular_gain: f64,
+    ) -> Result<Self, ObjectiveError> {
+        distances.validate("platform-avoidance")?;
+        let unsupported = |message: &str| ObjectiveError::Unsupported {
+            objective: "platform-avoidance".into(),
+            message: message.into(),
+        };
+        if scene.robot().base_kind() == BaseKind::Fixed {
+            return Err(unsupported("the robot has a fixed base"));
+        }
+        if !scene.bodies().iter().any(|b| b.on_platform) {
+            return Err(unsupported(
+                "the robot has no platform collision body: add [collision] footprint to its robot.toml",
+            ));
+        }
+        Ok(PlatformAvoidance {
+            proximities: Vec::with_capacity(scene.pairs()),
+            scene,
+            distances,
+            linear_gain,
+            angular_gain,
+        })
+    }
+}
+
+impl Objective for PlatformAvoidance {
+    fn name(&self) -> &str {
+        "platform-avoidance"
+    }
+
+    fn preferred_velocity(
+        &mut self,
+        ctx: &ObjectiveContext<'_>,
+        out: &mut DVector<f64>,
+    ) -> Result<(), ObjectiveError> {
+        self.scene.proximities(
+            ctx.kinematics,
+            ctx.q,
+            self.distances.influence,
+            &mut self.proximities,
+        );
+        let base = ctx.kinematics.base();
+        let tool = ctx.kinematics.tool().translation.vector;
+        let heading = ctx.q[2];
+        let left = nalgebra::Vector3::new(-heading.sin(), heading.cos(), 0.0);
+        let (mut forward, mut sideways, mut turn) = (0.0, 0.0, 0.0);
+        for p in self
+            .proximities
+            .iter()
+            .filter(|p| self.scene.bodies()[p.body].on_platform)
+        {
+            let rel = p.obstacle_point - base.translation.vector;
+            let bearing = rel.y.atan2(rel.x) - heading;
+            let cos_b = bearing.cos();
+            let rho = self.distances.strength(p.distance);
+            let side = if (p.obstacle_point - tool).dot(&left) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            };
+            forward -= self.linear_gain * rho * cos_b;
+            sideways -= self.linear_gain * rho * side;
+            turn -= self.angular_gain * rho * side * 0.5 * (1.0 + cos_b);
+        }
+        match ctx.model.base_kind() {
+            BaseKind::Unicycle => {
+                out[0] = forward;
+                out[1] = turn;
+            }
+            BaseKind::Omnidirectional => {
+                out[0] = forward;
+                out[1] = sideways;
+                out[2] = turn;
+            }
+            BaseKind::Fixed => {}
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,106 @@
+//! Body repulsion: every robot body near an obstacle is pushed away through the Jacobian of
+//! its closest point, `v0 = sum J_c^T (-n) f(d)`.
+
+use std::sync::Arc;
+
+use nalgebra::{DVector, Matrix6xX};
+use nullspace_kinematics::KinematicModel;
+
+use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximity};
+
+/// Influence and safety distances of a repulsion or damper, with their check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Distances {
+    /// Below this distance (m) the obstacle is felt.
+    pub influence: f64,
+    /// The distance (m) to keep.
+    pub safety: f64,
+}
+
+impl Distances {
+    /// Checks `0 <= safety < influence`, naming `objective` in the error.
+    pub fn validate(&self, objective: &str) -> Result<(), ObjectiveError> {
+        if self.safety >= 0.0 && self.influence > self.safety && self.influence.is_finite() {
+            Ok(())
+        } else {
+            Err(ObjectiveError::InvalidParameter {
+                objective: objective.into(),
+                field: "influence_distance / safety_distance".into(),
+                value: self.influence,
+                expected: "it needs 0 <= safety_distance < influence_distance (finite)",
+            })
+        }
+    }
+
+    /// `((d_i - d) / (d_i - d_s))^2` for `d < d_i`, 0 beyond: 1 at the safety distance,
+    /// growing inside it, with zero slope where the obstacle stops being felt.
+    pub fn strength(&self, distance: f64) -> f64 {
+        let x = ((self.influence - distance) / (self.influence - self.safety)).max(0.0);
+        x * x
+    }
+}
+
+/// Repulsion of every collision body: the closest point `c` of a body at distance `d < d_i`
+/// from an obstacle gets the velocity `gain * strength(d)` away from it, mapped into inputs by
+/// the transpose of its point Jacobian: `v0 += gain * strength(d) * J_c^T (-n)`.
+pub struct BodyRepulsion {
+    scene: Arc<CollisionScene>,
+    distances: Distances,
+    gain: f64,
+    proximities: Vec<Proximity>,
+    jacobian: Matrix6xX<f64>,
+}
+
+impl BodyRepulsion {
+    /// A repulsion over `scene` with `gain` (m/s at the safety distance).
+    pub fn new(
+        scene: Arc<CollisionScene>,
+        distances: Distances,
+        gain: f64,
+    ) -> Result<Self, ObjectiveError> {
+        distances.validate("body-repulsion")?;
+        let nv = scene.robot().input_names().len();
+        Ok(BodyRepulsion {
+            proximities: Vec::with_capacity(scene.pairs()),
+            jacobian: Matrix6xX::zeros(nv),
+            scene,
+            distances,
+            gain,
+        })
+    }
+}
+
+impl Objective for BodyRepulsion {
+    fn name(&self) -> &str {
+        "body-repulsion"
+    }
+
+    fn preferred_velocity(
+        &mut self,
+        ctx: &ObjectiveContext<'_>,
+        out: &mut DVector<f64>,
+    ) -> Result<(), ObjectiveError> {
+        self.scene.proximities(
+            ctx.kinematics,
+            ctx.q,
+            self.distances.influence,
+            &mut self.proximities,
+        );
+        let robot = self.scene.robot();
+        for p in &self.proximities {
+            let body = &self.scene.bodies()[p.body];
+            robot.point_jacobian(
+                ctx.kinematics,
+                ctx.q,
+                body.joint,
+                &p.robot_point,
+                &mut self.jacobian,
+            );
+            let push = -p.normal * (self.gain * self.distances.strength(p.distance));
+            for i in 0..out.len() {
+                out[i] += self.jacobian.fixed_view::<3, 1>(0, i).dot(&push);
+            }
+        }
+        Ok(())
+    }
+}
