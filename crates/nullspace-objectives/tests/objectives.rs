@@ -314,3 +314,47 @@ fn collision_damper_rows_bound_the_approach_speed() {
         }
     }
 }
+
+#[test]
+fn manipulability_gradient_vanishes_at_a_maximum() {
+    // The AKASHA arm on a fixed base: climb the gradient, then check a local maximum was reached.
+    let arm = Robot::from_urdf_file(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../robots/akasha/akasha.urdf"
+        ),
+        None,
+        "tool",
+    )
+    .unwrap();
+    let mut objective = ManipulabilityGradient::new(1.0).unwrap();
+    let mut data = arm.new_data();
+    let mut q = vec![0.3, 0.4, 0.9];
+    for _ in 0..20_000 {
+        measure(&mut objective, &arm, &q, 3, &mut data);
+        let step: Vec<f64> = objective.gradient().iter().map(|g| 2.0 * g).collect();
+        q.iter_mut().zip(&step).for_each(|(qi, s)| *qi += s);
+    }
+    let w = measure(&mut objective, &arm, &q, 3, &mut data);
+    let norm = objective
+        .gradient()
+        .iter()
+        .map(|g| g * g)
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        norm < 1e-6 * w.max(1e-12) + 1e-9,
+        "gradient {norm:e} at w = {w}"
+    );
+    assert!(evaluate(&mut objective, &arm, &q, 3).amax() < 1e-6);
+    for j in 0..3 {
+        for delta in [-1e-2, 1e-2] {
+            let mut other = q.clone();
+            other[j] += delta;
+            assert!(
+                measure(&mut objective, &arm, &other, 3, &mut data) <= w + 1e-12,
+                "not a maximum along joint {j}"
+            );
+        }
+    }
+}
