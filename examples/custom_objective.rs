@@ -1,0 +1,113 @@
+//! A downstream application adds its own secondary objective and its own solver wrapper by
+//! implementing the public traits, without touching the library.
+//!
+//! `cargo run --release --example custom_objective`
+
+use std::sync::Arc;
+
+use nalgebra::DVector;
+use nullspace::objectives::ObjectiveError;
+use nullspace::prelude::*;
+use nullspace::solvers::SolverError;
+
+/// Keep the platform facing the tool: turn the base towards the bearing of the tool point.
+struct FaceTheTool {
+    gain: f64,
+}
+
+impl Objective for FaceTheTool {
+    fn name(&self) -> &str {
+        "face-the-tool"
+    }
+
+    fn preferred_velocity(
+        &mut self,
+        ctx: &ObjectiveContext<'_>,
+        out: &mut DVector<f64>,
+    ) -> Result<(), ObjectiveError> {
+        let tool = ctx.kinematics.tool().translation.vector;
+        let base = ctx.kinematics.base().translation.vector;
+        let bearing = (tool.y - base.y).atan2(tool.x - base.x) - ctx.q[2];
+        let bearing = bearing.sin().atan2(bearing.cos()); // wrap to (-pi, pi]
+        out[1] = self.gain * bearing; // the unicycle's turn input w
+        Ok(())
+    }
+}
+
+/// Wraps any solver and clips its answer into the step bounds, counting how often it had to.
+struct Clipped<S> {
+    inner: S,
+    clipped_steps: usize,
+}
+
+impl<S: RedundancySolver> RedundancySolver for Clipped<S> {
+    fn name(&self) -> &'static str {
+        "clipped"
+    }
+
+    fn solve(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
+        let mut report = self.inner.solve(problem, v)?;
+        if report.bound_violations > 0 {
+            self.clipped_steps += 1;
+            for i in 0..v.len() {
+                v[i] = v[i].clamp(problem.lower[i], problem.upper[i]);
+            }
+            report.bound_violations = 0;
+            report.worst_bound_violation = 0.0;
+        }
+        Ok(report)
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let robot = Arc::new(Robot::from_manifest("robots/akasha/robot.toml")?);
+    let task = Task::new(TaskKind::Position, &[0.9])?;
+    let solver = Clipped {
+        inner: PseudoInverse::default(),
+        clipped_steps: 0,
+    };
+    let mut controller = TrackingController::new(robot.clone(), task, 0.1, Box::new(solver))?;
+    controller.add_objective(0.5, Box::new(FaceTheTool { gain: 1.0 }))?;
+    controller.add_objective(
+        1.0,
+        Box::new(Posture::new(
+            robot.as_ref(),
+            &[("q2", 1.0, 1.0), ("q3", -1.2, 1.0)],
+        )?),
+    )?;
+
+    let path = ExpressionTrajectory::position(["0.6 + 0.1*t", "0.4*sin(0.2*t)", "0.45"])?;
+    let q0 = [0.0, 0.0, 0.0, 0.0, 1.0, -1.2];
+    let log = Simulation::new(
+        controller,
+        Box::new(path),
+        PlantKind::Exact,
+        Actuator::default(),
+        &q0,
+        20.0,
+    )?
+    .run(|_, _| {})?;
+    let metrics = Metrics::from_log(&log, robot.limits(), 0.9);
+    let last = log.rows() - 1;
+    println!(
+        "final tracking error {:.5} m",
+        metrics.tracking_error.r#final
+    );
+    println!(
+        "final heading {:+.3} rad, tool bearing from the base {:+.3} rad",
+        log.q_row(last)[2],
+        {
+            let q = log.q_row(last);
+            (log.h[last][1] - q[1]).atan2(log.h[last][0] - q[0])
+        }
+    );
+    println!(
+        "velocity limit violations after clipping: {}",
+        metrics.limits.velocity_violations
+    );
+    Ok(())
+}
