@@ -364,3 +364,54 @@ fn qp_settings_from_the_scenario() {
     );
     assert_eq!(summary["limits"]["velocity_violations"], 0);
 }
+
+#[test]
+fn every_shipped_scenario_runs_with_both_solvers() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut count = 0;
+    for robot in fs::read_dir(format!("{ROOT}/robots")).unwrap() {
+        let robot = robot.unwrap().path();
+        for file in fs::read_dir(&robot).unwrap() {
+            let file = file.unwrap().path();
+            if file.extension().is_some_and(|e| e == "toml")
+                && file.file_name().unwrap() != "robot.toml"
+            {
+                let out = dir.path().join(format!("{count}"));
+                let printed = nullspace(&[
+                    "compare",
+                    file.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                    "--set",
+                    "duration=3",
+                ]);
+                assert!(
+                    printed.contains("| tracking error max |"),
+                    "{}",
+                    file.display()
+                );
+                let comparison: Value =
+                    serde_json::from_str(&fs::read_to_string(out.join("comparison.json")).unwrap())
+                        .unwrap();
+                for solver in ["pseudo-inverse", "qp"] {
+                    let s = &comparison["summaries"][solver];
+                    assert!(
+                        s["tracking_error"]["final"].as_f64().unwrap().is_finite(),
+                        "{} {solver}",
+                        file.display()
+                    );
+                    if solver == "qp" {
+                        assert_eq!(
+                            s["limits"]["velocity_violations"],
+                            0,
+                            "{} qp",
+                            file.display()
+                        );
+                    }
+                }
+                count += 1;
+            }
+        }
+    }
+    assert!(count >= 6, "found {count} scenarios");
+}

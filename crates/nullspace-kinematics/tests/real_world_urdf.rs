@@ -253,3 +253,32 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn shipped_ur5_and_panda_match_their_published_zero_poses() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots");
+    let pose_at_zero = |manifest: &str| {
+        let robot = Robot::from_manifest(format!("{root}/{manifest}")).unwrap();
+        let mut data = robot.new_data();
+        robot.compute(&vec![0.0; robot.nq()], &mut data).unwrap();
+        *data.tool()
+    };
+    // UR5, standard DH at zero: (a2 + a3, -(d4 + d6), d1 - d5) from the arm base, mounted at (0.15, 0, 0.4).
+    let ur5 = pose_at_zero("mobile-ur5/robot.toml").translation.vector;
+    let expected = nalgebra::Vector3::new(
+        0.15 - 0.425 - 0.39225,
+        -(0.10915 + 0.0823),
+        0.4 + 0.089159 - 0.09465,
+    );
+    assert!((ur5 - expected).amax() < 1e-9, "{ur5} vs {expected}");
+    // Panda at zero: flange at (a4 - a5 + a7, 0, d1 + d3 + d5 - d_flange) = (0.088, 0, 0.926), on a 0.35 m deck.
+    let panda = pose_at_zero("omni-panda/robot.toml");
+    let expected = nalgebra::Vector3::new(0.088, 0.0, 0.35 + 0.333 + 0.316 + 0.384 - 0.107);
+    assert!(
+        (panda.translation.vector - expected).amax() < 1e-9,
+        "{} vs {expected}",
+        panda.translation.vector
+    );
+    // Flange z axis points down at zero.
+    assert!((panda.rotation * nalgebra::Vector3::z() + nalgebra::Vector3::z()).norm() < 1e-9);
+}
