@@ -43,6 +43,9 @@ pub enum Command {
         /// Override a scenario field by its dotted path, e.g. --set task.gains=[0.8,0.8,0.8].
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Write no figures and no report.html (batch use).
+        #[arg(long)]
+        no_plots: bool,
     },
     /// Run a scenario once per solver; write one folder each, comparison.json and comparison.md.
     Compare {
@@ -60,6 +63,9 @@ pub enum Command {
         /// Override a scenario field by its dotted path, for every run.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Write no figures and no report.html (batch use).
+        #[arg(long)]
+        no_plots: bool,
     },
     /// Forward kinematics, Jacobian and manipulability of a robot at a configuration.
     Inspect {
@@ -111,6 +117,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
             solver,
             plant,
             sets,
+            no_plots,
         } => {
             let options = commands::run::RunOptions {
                 scenario: scenario.unwrap_or_else(default_scenario),
@@ -118,6 +125,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 solver,
                 plant,
                 sets,
+                no_plots,
             };
             commands::run::run(&options)
         }
@@ -127,6 +135,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
             solvers,
             plant,
             sets,
+            no_plots,
         } => {
             let options = commands::compare::CompareOptions {
                 scenario: scenario.unwrap_or_else(default_scenario),
@@ -134,6 +143,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 solvers,
                 plant,
                 sets,
+                no_plots,
             };
             commands::compare::compare(&options)
         }

@@ -21,6 +21,8 @@ pub struct CompareOptions {
     pub plant: Option<String>,
     /// `--set` overrides, applied to every run.
     pub sets: Vec<String>,
+    /// Skip figures and report.html (`--no-plots`).
+    pub no_plots: bool,
 }
 
 /// One row of the table: a label, a unit and how to read the figure from a summary.
@@ -153,24 +155,33 @@ fn cell(value: Option<&Value>, percent: bool) -> String {
 
 /// The comparison as a Markdown table (also what is printed).
 pub fn table(summaries: &[(String, Value)]) -> String {
+    let (header, rows) = table_cells(summaries);
     let mut out = String::new();
-    let names: Vec<&str> = summaries.iter().map(|(n, _)| n.as_str()).collect();
-    let _ = writeln!(out, "| metric | unit | {} |", names.join(" | "));
-    let _ = writeln!(out, "|---|---|{}", "---:|".repeat(names.len()));
-    for row in ROWS {
-        let cells: Vec<String> = summaries
-            .iter()
-            .map(|(_, s)| cell(s.pointer(row.pointer), row.percent))
-            .collect();
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} |",
-            row.label,
-            row.unit,
-            cells.join(" | ")
-        );
+    let _ = writeln!(out, "| {} |", header.join(" | "));
+    let _ = writeln!(out, "|---|---|{}", "---:|".repeat(header.len() - 2));
+    for row in rows {
+        let _ = writeln!(out, "| {} |", row.join(" | "));
     }
     out
+}
+
+/// The side-by-side table as header cells and rows of cells (metric, unit, one per run).
+pub fn table_cells(summaries: &[(String, Value)]) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut header = vec!["metric".to_string(), "unit".to_string()];
+    header.extend(summaries.iter().map(|(n, _)| n.clone()));
+    let rows = ROWS
+        .iter()
+        .map(|row| {
+            let mut cells = vec![row.label.to_string(), row.unit.to_string()];
+            cells.extend(
+                summaries
+                    .iter()
+                    .map(|(_, s)| cell(s.pointer(row.pointer), row.percent)),
+            );
+            cells
+        })
+        .collect();
+    (header, rows)
 }
 
 /// Runs every solver, then writes all folders, `comparison.json` and `comparison.md` at once.
@@ -204,6 +215,7 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
             solver: Some(solver.clone()),
             plant: options.plant.clone(),
             sets: options.sets.clone(),
+            no_plots: true,
         };
         results.push((solver.clone(), simulate(&run)?));
     }
@@ -238,6 +250,15 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
     all.push(("comparison.json".into(), json_bytes));
     let document = format!("# {scenario}: {}\n\n{markdown}", solvers.join(" vs "));
     all.push(("comparison.md".into(), document.into_bytes()));
+    if !options.no_plots {
+        let title = format!("{scenario} — {}", solvers.join(" vs "));
+        let runs: Vec<(&str, &RunResult)> = results.iter().map(|(n, r)| (n.as_str(), r)).collect();
+        all.extend(crate::commands::report::files(
+            &title,
+            &runs,
+            Path::new(""),
+        )?);
+    }
     let dir = options
         .out
         .clone()

@@ -2,4 +2,5 @@
 
 pub mod compare;
 pub mod inspect;
+pub mod report;
 pub mod run;

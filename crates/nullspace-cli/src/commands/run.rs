@@ -1,9 +1,11 @@
 //! `nullspace run`: one scenario, one solver, one plant; `summary.json` and `trajectory.csv`.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use nullspace_control::{Metrics, PlantKind, SimulationLog};
-use nullspace_kinematics::KinematicModel;
+use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_objectives::Obstacle;
 use serde::Serialize;
 
 use crate::scenario::Scenario;
@@ -22,6 +24,8 @@ pub struct RunOptions {
     pub plant: Option<String>,
     /// `--set KEY=VALUE` overrides.
     pub sets: Vec<String>,
+    /// Skip figures and report.html (`--no-plots`).
+    pub no_plots: bool,
 }
 
 /// The body of `summary.json`.
@@ -57,6 +61,12 @@ pub struct RunResult {
     pub summary: Summary,
     /// The log.
     pub log: SimulationLog,
+    /// The robot.
+    pub robot: Arc<Robot>,
+    /// The scenario's obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// The scenario file's text after overrides are noted.
+    pub scenario_text: String,
 }
 
 /// Runs a scenario in memory.
@@ -78,7 +88,7 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
     let solver = simulation.controller().solver_name().to_string();
     let task = simulation.controller().task().clone();
     let log = simulation
-        .run(|_, _| {})
+        .run(progress_bar())
         .map_err(|source| CliError::control(&scenario.path, source))?;
     let max_gain = task.gains().rows(0, task.rows()).max();
     let metrics = Metrics::from_log(&log, scenario.robot.limits(), max_gain);
@@ -95,7 +105,39 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
         steps,
         metrics,
     };
-    Ok(RunResult { summary, log })
+    let mut scenario_text = std::fs::read_to_string(&scenario.path).unwrap_or_default();
+    for assignment in &sets {
+        scenario_text.push_str(&format!("\n# --set {assignment}"));
+    }
+    Ok(RunResult {
+        summary,
+        log,
+        robot: scenario.robot.clone(),
+        obstacles: scenario.obstacles(),
+        scenario_text,
+    })
+}
+
+/// A progress callback that shows a bar (on a terminal only) once a run has taken a second.
+fn progress_bar() -> impl FnMut(usize, usize) {
+    let started = std::time::Instant::now();
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    move |k, steps| {
+        if bar.is_none() && started.elapsed().as_secs_f64() > 1.0 && k < steps {
+            let b = indicatif::ProgressBar::new(steps as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {eta} left")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            bar = Some(b);
+        }
+        if let Some(b) = &bar {
+            b.set_position(k as u64);
+            if k >= steps {
+                b.finish_and_clear();
+            }
+        }
+    }
 }
 
 /// The files of one run, `summary.json` and `trajectory.csv`, under folder `prefix`.
@@ -125,7 +167,16 @@ pub fn run(options: &RunOptions) -> Result<String, CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&result.summary.scenario));
-    let written = write(&result, &dir)?;
+    let mut all = files(&result, Path::new(""));
+    if !options.no_plots {
+        let title = format!("{} — {}", result.summary.scenario, result.summary.solver);
+        all.extend(crate::commands::report::files(
+            &title,
+            &[(result.summary.solver.as_str(), &result)],
+            Path::new(""),
+        )?);
+    }
+    let written = output::write_all(&dir, &all)?;
     let mut text = human_summary(&result.summary);
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     text.push_str(&format!("wrote {}\n", names.join(", ")));

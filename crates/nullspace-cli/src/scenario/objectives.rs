@@ -15,7 +15,7 @@ use crate::CliError;
 
 impl Scenario {
     /// The obstacles of the scenario, as objectives see them.
-    fn obstacles(&self) -> Vec<Obstacle> {
+    pub fn obstacles(&self) -> Vec<Obstacle> {
         self.spec
             .obstacles
             .iter()

@@ -1,0 +1,149 @@
+//! Figures and self-contained HTML reports of nullspace runs.
+//!
+//! Every figure is drawn twice from one description ([`plot::Panel`]): as SVG and as PNG. Text
+//! uses the DejaVu Sans font shipped in this crate (`fonts/`, Bitstream Vera licence), registered
+//! with plotters' `ab_glyph` renderer, so no system font library is needed. `report.html` inlines
+//! every figure (base64 SVG) and needs no network.
+
+#![warn(missing_docs)]
+
+mod figures;
+mod html;
+pub mod plot;
+
+use std::sync::Once;
+
+use nullspace_control::SimulationLog;
+use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::Obstacle;
+use plotters::prelude::*;
+
+pub use html::html;
+
+/// Pixel width of every figure; a panel is 420 pixels high.
+pub const WIDTH: u32 = 960;
+const PANEL_HEIGHT: u32 = 420;
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// plotters failed to draw.
+    #[error("drawing figure `{figure}`: {message}")]
+    Draw {
+        /// The figure.
+        figure: String,
+        /// What plotters said.
+        message: String,
+    },
+    /// The PNG encoder failed.
+    #[error("encoding figure `{figure}` as PNG: {message}")]
+    Png {
+        /// The figure.
+        figure: String,
+        /// What the encoder said.
+        message: String,
+    },
+    /// Nothing to draw.
+    #[error("a report needs at least one run")]
+    NoRuns,
+}
+
+/// One run to draw: its log and a label (the solver's name in comparisons).
+pub struct RunView<'a> {
+    /// Legend label.
+    pub label: &'a str,
+    /// The run's log.
+    pub log: &'a SimulationLog,
+}
+
+/// Everything a report shows.
+pub struct ReportInput<'a> {
+    /// Page and figure title.
+    pub title: String,
+    /// The robot (for the stroboscopic views and the limits).
+    pub model: &'a dyn KinematicModel,
+    /// Radius of the platform footprint, drawn in the top view.
+    pub footprint_radius: Option<f64>,
+    /// Obstacles.
+    pub obstacles: &'a [Obstacle],
+    /// One or more runs of the same scenario.
+    pub runs: Vec<RunView<'a>>,
+    /// The summary table: header cells, then rows of cells.
+    pub table: (Vec<String>, Vec<Vec<String>>),
+    /// The scenario file's text.
+    pub scenario: String,
+}
+
+/// A rendered figure.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File stem.
+    pub name: &'static str,
+    /// Caption.
+    pub title: String,
+    /// SVG document.
+    pub svg: String,
+    /// PNG file bytes.
+    pub png: Vec<u8>,
+}
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+        // A font bundled at compile time that fails to parse is a build defect, not user input.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, bytes);
+    });
+}
+
+/// Draws every figure of `input` as SVG and PNG.
+pub fn render(input: &ReportInput<'_>) -> Result<Vec<Figure>, ReportError> {
+    if input.runs.is_empty() {
+        return Err(ReportError::NoRuns);
+    }
+    register_font();
+    figures::specs(input)
+        .into_iter()
+        .map(|spec| {
+            let height = PANEL_HEIGHT * spec.panels.len().max(1) as u32;
+            let fail = |e: String| ReportError::Draw {
+                figure: spec.name.to_string(),
+                message: e,
+            };
+            let mut svg = String::new();
+            {
+                let area = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+                plot::draw(&area, &spec.panels).map_err(|e| fail(format!("{e:?}")))?;
+            }
+            let mut rgb = vec![0u8; (WIDTH * height * 3) as usize];
+            {
+                let area =
+                    BitMapBackend::with_buffer(&mut rgb, (WIDTH, height)).into_drawing_area();
+                plot::draw(&area, &spec.panels).map_err(|e| fail(format!("{e:?}")))?;
+            }
+            let png = encode_png(&rgb, WIDTH, height).map_err(|message| ReportError::Png {
+                figure: spec.name.to_string(),
+                message,
+            })?;
+            Ok(Figure {
+                name: spec.name,
+                title: spec.title,
+                svg,
+                png,
+            })
+        })
+        .collect()
+}
+
+fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+        writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
