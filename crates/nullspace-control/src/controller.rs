@@ -301,7 +301,7 @@ impl TrackingController {
             Err(SolverError::QpFailed { status, iterations }) => {
                 // Safe command: the closed form scaled into the bounds.
                 let mut report = self.fallback.solve(&self.problem, &mut self.command)?;
-                scale_into_bounds(&mut self.command, &self.problem.lower, &self.problem.upper);
+                scale_into_bounds(&mut self.command, &self.problem);
                 // The command sent is inside the bounds; only rows may still be broken.
                 report.bound_violations = 0;
                 report.worst_bound_violation = 0.0;

@@ -42,6 +42,8 @@ pub struct SimulationLog {
     pub damping: Vec<f64>,
     /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
     pub solver_bound_violations: Vec<u32>,
+    /// Rows of `G v <= h` (collision dampers) broken by the solver's answer.
+    pub solver_row_violations: Vec<u32>,
     /// Norm of the task slack: how far the QP relaxed `J v = b` because the bounds forbid it.
     pub slack: Vec<f64>,
     /// Whether the solver failed and the command is the safe fallback.
@@ -87,6 +89,7 @@ impl SimulationLog {
             closed_form: Vec::with_capacity(rows),
             damping: Vec::with_capacity(rows),
             solver_bound_violations: Vec::with_capacity(rows),
+            solver_row_violations: Vec::with_capacity(rows),
             slack: Vec::with_capacity(rows),
             fallback: Vec::with_capacity(rows),
         }
@@ -110,6 +113,8 @@ impl SimulationLog {
         self.damping.push(report.damping);
         self.solver_bound_violations
             .push(report.bound_violations as u32);
+        self.solver_row_violations
+            .push(report.row_violations as u32);
         self.slack.push(report.slack_norm);
         self.fallback.push(record.outcome.failure.is_some());
     }

@@ -93,6 +93,9 @@ pub struct Metrics {
     /// velocity limits and the position limits over one period); the closed form reports
     /// these, it does not clamp.
     pub bound_violation_steps: usize,
+    /// Steps on which the command broke a constraint row (a collision damper): the closed form
+    /// reports these, the QP enforces them.
+    pub row_violation_steps: usize,
     /// Steps on which the solver failed and the safe fallback command was sent.
     pub fallback_steps: usize,
     /// How much the QP relaxed the task because the bounds made it impossible.
@@ -137,6 +140,7 @@ impl Metrics {
                 .iter()
                 .filter(|&&n| n > 0)
                 .count(),
+            row_violation_steps: log.solver_row_violations.iter().filter(|&&n| n > 0).count(),
             fallback_steps: log.fallback.iter().filter(|&&f| f).count(),
             task_relaxation: Relaxation {
                 steps: log.slack.iter().filter(|&&s| s > 1e-6).count(),

@@ -169,6 +169,14 @@ impl RobotManifest {
         if let Some(footprint) = &self.collision.footprint {
             size("collision.footprint.radius", footprint.radius)?;
             size("collision.footprint.height", footprint.height)?;
+            if let Some(&value) = footprint.offset.iter().find(|x| !x.is_finite()) {
+                return Err(KinematicsError::InvalidValue {
+                    context: context.clone(),
+                    field: "collision.footprint.offset".into(),
+                    value,
+                    expected: "finite coordinates",
+                });
+            }
         }
         for (i, capsule) in self.collision.capsules.iter().enumerate() {
             size(&format!("collision.capsules[{i}].radius"), capsule.radius)?;

@@ -21,9 +21,9 @@ use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximi
 /// ```
 ///
 /// summed over obstacles. `side` is +1 when the obstacle lies to the left of the tool point
-/// (seen along the platform's heading) and -1 when it lies to the right: the platform passes
-/// each obstacle on the side away from the tool, so the arm never reaches across it and a
-/// unicycle, which cannot side-step, turns early enough. The turn is strongest for obstacles
+/// (seen along the platform's heading) and -1 when it lies to the right: the platform keeps the
+/// tool between itself and the obstacle (it passes on the far side of the tool's path), so the
+/// arm reaches away from the obstacle, and a unicycle, which cannot side-step, turns early. The turn is strongest for obstacles
 /// ahead and fades for obstacles behind; everything fades to zero, with zero slope, at `d_i`.
 /// An omnidirectional base also gets the sideways part `vy_obs = -k_u * rho * side`.
 pub struct PlatformAvoidance {
@@ -43,6 +43,15 @@ impl PlatformAvoidance {
         angular_gain: f64,
     ) -> Result<Self, ObjectiveError> {
         distances.validate("platform-avoidance")?;
+        for (field, value) in [("linear_gain", linear_gain), ("angular_gain", angular_gain)] {
+            if !value.is_finite() {
+                return Err(ObjectiveError::NonFinite {
+                    objective: "platform-avoidance".into(),
+                    field: field.into(),
+                    value,
+                });
+            }
+        }
         let unsupported = |message: &str| ObjectiveError::Unsupported {
             objective: "platform-avoidance".into(),
             message: message.into(),

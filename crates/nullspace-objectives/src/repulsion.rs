@@ -59,6 +59,13 @@ impl BodyRepulsion {
         gain: f64,
     ) -> Result<Self, ObjectiveError> {
         distances.validate("body-repulsion")?;
+        if !gain.is_finite() {
+            return Err(ObjectiveError::NonFinite {
+                objective: "body-repulsion".into(),
+                field: "gain".into(),
+                value: gain,
+            });
+        }
         let nv = scene.robot().input_names().len();
         Ok(BodyRepulsion {
             proximities: Vec::with_capacity(scene.pairs()),

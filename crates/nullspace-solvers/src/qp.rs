@@ -39,7 +39,7 @@ impl Default for QpSettings {
             hard: false,
             fast_path: true,
             max_iter: 50,
-            time_limit: 0.005,
+            time_limit: 0.02,
             unbounded: 1e4,
         }
     }

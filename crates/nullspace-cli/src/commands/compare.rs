@@ -101,6 +101,12 @@ const ROWS: &[Row] = &[
         percent: false,
     },
     Row {
+        label: "collision rows broken",
+        unit: "steps",
+        pointer: "/row_violation_steps",
+        percent: false,
+    },
+    Row {
         label: "step time median",
         unit: "us",
         pointer: "/solve_time_us/median",

@@ -238,6 +238,12 @@ pub fn human_summary(s: &Summary) -> String {
         l.max_velocity_violation,
         by(&l.velocity_violations_by_input)
     );
+    if let Some(clearance) = m.clearance.min {
+        out += &format!(
+            "  clearance        min {clearance:.4} m, collision rows broken on {} steps\n",
+            m.row_violation_steps
+        );
+    }
     out += &format!(
         "  manipulability   min {:.5}   mean {:.5}\n",
         m.manipulability.min, m.manipulability.mean
