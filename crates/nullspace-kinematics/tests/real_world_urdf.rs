@@ -282,3 +282,102 @@ fn shipped_ur5_and_panda_match_their_published_zero_poses() {
     // Flange z axis points down at zero.
     assert!((panda.rotation * nalgebra::Vector3::z() + nalgebra::Vector3::z()).norm() < 1e-9);
 }
+
+#[test]
+fn collision_geometry_from_urdf_and_manifest() {
+    use nullspace_kinematics::{Primitive, ShapeSource};
+    // PR2: primitives are loaded for chain links, meshes are skipped.
+    let pr2 = load(
+        "pr2.urdf",
+        "base_footprint",
+        "r_gripper_tool_frame",
+        BaseKind::Omnidirectional,
+    );
+    let links = &pr2.chain().links;
+    assert!(
+        pr2.collision_shapes()
+            .iter()
+            .all(|s| s.source == ShapeSource::Urdf && s.link < links.len())
+    );
+    // AKASHA's manifest footprint replaces base_link's URDF cylinder; arm cylinders stay.
+    let akasha = Robot::from_manifest(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/akasha/robot.toml"
+    ))
+    .unwrap();
+    let footprint = akasha.footprint().expect("footprint");
+    assert_eq!(footprint.link, 0);
+    assert_eq!(
+        footprint.primitive,
+        Primitive::Cylinder {
+            radius: 0.2,
+            length: 0.2
+        }
+    );
+    assert!(
+        (footprint.origin.translation.z - 0.1).abs() < 1e-12,
+        "stands on the floor"
+    );
+    assert_eq!(
+        akasha
+            .collision_shapes()
+            .iter()
+            .filter(|s| s.link == 0)
+            .count(),
+        1
+    );
+    let arm: Vec<_> = akasha
+        .collision_shapes()
+        .iter()
+        .filter(|s| s.source == ShapeSource::Urdf)
+        .collect();
+    assert_eq!(arm.len(), 3, "turret, upper arm, forearm");
+    assert!(
+        arm.iter()
+            .all(|s| matches!(s.primitive, Primitive::Cylinder { .. }))
+    );
+
+    // Capsules from a manifest: attached to the named link, spanning its two points.
+    let dir = std::env::temp_dir().join(format!("nullspace-capsule-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../robots/akasha/akasha.urdf"
+        ),
+        dir.join("akasha.urdf"),
+    )
+    .unwrap();
+    let manifest = |capsule_link: &str| {
+        format!(
+            "urdf = \"akasha.urdf\"\ntip_link = \"tool\"\n[base]\nkind = \"unicycle\"\nlink = \"base_link\"\n[[collision.capsules]]\nlink = \"{capsule_link}\"\nfrom = [0, 0, 0]\nto = [0.2, 0, 0]\nradius = 0.03\n"
+        )
+    };
+    std::fs::write(dir.join("robot.toml"), manifest("forearm")).unwrap();
+    let robot = Robot::from_manifest(dir.join("robot.toml")).unwrap();
+    let capsule = robot
+        .collision_shapes()
+        .iter()
+        .find(|s| s.source == ShapeSource::ManifestCapsule)
+        .unwrap();
+    assert_eq!(robot.chain().links[capsule.link].name, "forearm");
+    assert_eq!(
+        capsule.primitive,
+        Primitive::Capsule {
+            radius: 0.03,
+            length: 0.2
+        }
+    );
+    assert!(
+        (capsule.origin.translation.vector - nalgebra::Vector3::new(0.1, 0.0, 0.0)).norm() < 1e-12
+    );
+    assert!(
+        (capsule.origin.rotation * nalgebra::Vector3::z() - nalgebra::Vector3::x()).norm() < 1e-12
+    );
+    std::fs::write(dir.join("robot.toml"), manifest("gripper")).unwrap();
+    let err = Robot::from_manifest(dir.join("robot.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("gripper") && err.contains("capsule"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
