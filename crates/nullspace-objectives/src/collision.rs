@@ -270,6 +270,25 @@ impl CollisionScene {
         }
     }
 
+    /// The approach rate of a proximity: writes `n^T J_c` (one entry per input) into `out`, so
+    /// that `out . v` is how fast the body's closest point moves towards the obstacle and the
+    /// distance changes at `-out . v`. `jacobian` is scratch space (6 x nv).
+    pub fn approach_rates(
+        &self,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &Proximity,
+        jacobian: &mut nalgebra::Matrix6xX<f64>,
+        mut out: impl FnMut(usize, f64),
+    ) {
+        let body = &self.bodies[proximity.body];
+        self.robot
+            .point_jacobian(data, q, body.joint, &proximity.robot_point, jacobian);
+        for i in 0..jacobian.ncols() {
+            out(i, jacobian.fixed_view::<3, 1>(0, i).dot(&proximity.normal));
+        }
+    }
+
     /// Smallest signed distance between any robot body and any obstacle (`None` when the
     /// scene has no pairs), looking at most `horizon` metres away.
     pub fn clearance(

@@ -95,21 +95,13 @@ impl Constraint for CollisionDamper {
             self.distances.influence,
             &mut self.proximities,
         );
-        let robot = self.scene.robot();
         let obstacles = self.scene.obstacles().len();
         for p in &self.proximities {
             let row = p.body * obstacles + p.obstacle;
-            let body = &self.scene.bodies()[p.body];
-            robot.point_jacobian(
-                ctx.kinematics,
-                ctx.q,
-                body.joint,
-                &p.robot_point,
-                &mut self.jacobian,
-            );
-            for i in 0..g.ncols() {
-                g[(row, i)] = self.jacobian.fixed_view::<3, 1>(0, i).dot(&p.normal);
-            }
+            self.scene
+                .approach_rates(ctx.kinematics, ctx.q, p, &mut self.jacobian, |i, rate| {
+                    g[(row, i)] = rate
+                });
             h[row] = self.gain * (p.distance - self.distances.safety)
                 / (self.distances.influence - self.distances.safety);
         }

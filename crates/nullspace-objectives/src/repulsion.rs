@@ -93,20 +93,13 @@ impl Objective for BodyRepulsion {
             self.distances.influence,
             &mut self.proximities,
         );
-        let robot = self.scene.robot();
         for p in &self.proximities {
-            let body = &self.scene.bodies()[p.body];
-            robot.point_jacobian(
-                ctx.kinematics,
-                ctx.q,
-                body.joint,
-                &p.robot_point,
-                &mut self.jacobian,
-            );
-            let push = -p.normal * (self.gain * self.distances.strength(p.distance));
-            for i in 0..out.len() {
-                out[i] += self.jacobian.fixed_view::<3, 1>(0, i).dot(&push);
-            }
+            // Away from the obstacle: the opposite of its approach rate, scaled by the strength.
+            let push = self.gain * self.distances.strength(p.distance);
+            self.scene
+                .approach_rates(ctx.kinematics, ctx.q, p, &mut self.jacobian, |i, rate| {
+                    out[i] -= push * rate
+                });
         }
         Ok(())
     }
