@@ -6,14 +6,30 @@
 
 use nalgebra::{DMatrix, DVector};
 
+/// Calls `kernel(n)` with `n` a compile-time constant for the task sizes of real robots (3 and
+/// 6 rows), so that the kernel's loops are unrolled there; any other size runs the same code.
+macro_rules! sized {
+    ($n:expr, $kernel:expr) => {
+        match $n {
+            3 => $kernel(3),
+            6 => $kernel(6),
+            n => $kernel(n),
+        }
+    };
+}
+
 /// Factors the symmetric matrix `a` in place as `L L^T` (lower triangle of `a` becomes `L`)
 /// and writes `1 / L_ii` into `inverse_diagonal`, so that solves multiply instead of divide.
 ///
 /// Returns `false`, leaving `a` partly overwritten, when a pivot is not positive (the matrix is
 /// not numerically positive definite).
 pub fn cholesky_in_place(a: &mut DMatrix<f64>, inverse_diagonal: &mut DVector<f64>) -> bool {
-    let n = a.nrows();
-    let l = a.as_mut_slice();
+    let (l, d) = (a.as_mut_slice(), inverse_diagonal.as_mut_slice());
+    sized!(d.len(), |n| cholesky_kernel(l, d, n))
+}
+
+#[inline(always)]
+fn cholesky_kernel(l: &mut [f64], inverse_diagonal: &mut [f64], n: usize) -> bool {
     for j in 0..n {
         let mut diagonal = l[j + j * n];
         for k in 0..j {
@@ -43,8 +59,12 @@ pub fn cholesky_solve_in_place(
     inverse_diagonal: &DVector<f64>,
     x: &mut DVector<f64>,
 ) {
-    let n = l.nrows();
-    let l = l.as_slice();
+    let (l, d, x) = (l.as_slice(), inverse_diagonal.as_slice(), x.as_mut_slice());
+    sized!(d.len(), |n| solve_kernel(l, d, x, n))
+}
+
+#[inline(always)]
+fn solve_kernel(l: &[f64], inverse_diagonal: &[f64], x: &mut [f64], n: usize) {
     for i in 0..n {
         let mut value = x[i];
         for k in 0..i {
@@ -72,14 +92,23 @@ pub fn min_eigenvalue_lower_bound(
     inverse_diagonal: &DVector<f64>,
     scratch: &mut DVector<f64>,
 ) -> f64 {
-    let n = l.nrows();
+    let (l, d, x) = (
+        l.as_slice(),
+        inverse_diagonal.as_slice(),
+        scratch.as_mut_slice(),
+    );
+    sized!(d.len(), |n| bound_kernel(l, d, x, n))
+}
+
+#[inline(always)]
+fn bound_kernel(l: &[f64], inverse_diagonal: &[f64], scratch: &mut [f64], n: usize) -> f64 {
     let mut frobenius_squared = 0.0;
     for k in 0..n {
         // Column k of L^-1: solve L x = e_k; entries above k are zero.
         for i in k..n {
             let mut value = if i == k { 1.0 } else { 0.0 };
             for p in k..i {
-                value -= l[(i, p)] * scratch[p];
+                value -= l[i + p * n] * scratch[p];
             }
             scratch[i] = value * inverse_diagonal[i];
             frobenius_squared += scratch[i] * scratch[i];
@@ -94,19 +123,24 @@ pub fn weighted_gram(
     weights: Option<&DVector<f64>>,
     gram: &mut DMatrix<f64>,
 ) {
-    let m = jacobian.nrows();
-    let g = gram.as_mut_slice();
+    let (j, g) = (jacobian.as_slice(), gram.as_mut_slice());
+    let w = weights.map(|w| w.as_slice());
+    sized!(jacobian.nrows(), |m| gram_kernel(j, w, g, m))
+}
+
+#[inline(always)]
+fn gram_kernel(jacobian: &[f64], weights: Option<&[f64]>, g: &mut [f64], m: usize) {
     g.fill(0.0);
     if m == 0 {
         return;
     }
-    for (j, column) in jacobian.as_slice().chunks_exact(m).enumerate() {
-        let inverse_weight = weights.map_or(1.0, |w| 1.0 / w.as_slice()[j]);
+    for (j, column) in jacobian.chunks_exact(m).enumerate() {
+        let inverse_weight = weights.map_or(1.0, |w| 1.0 / w[j]);
         // Lower triangle, column k of G: G[i, k] += J[i, j] J[k, j] / w_j for i >= k.
-        for (k, g_column) in g.chunks_exact_mut(m).enumerate() {
+        for k in 0..m {
             let scaled = column[k] * inverse_weight;
-            for (gik, &jij) in g_column[k..].iter_mut().zip(&column[k..]) {
-                *gik += scaled * jij;
+            for i in k..m {
+                g[i + k * m] += scaled * column[i];
             }
         }
     }

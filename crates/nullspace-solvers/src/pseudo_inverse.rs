@@ -179,32 +179,28 @@ impl RedundancySolver for PseudoInverse {
         };
 
         // v = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0), column by column of J.
-        let columns = || jacobian.as_slice().chunks_exact(m.max(1)).take(n);
+        let (j_values, b, v0, w) = (
+            jacobian.as_slice(),
+            problem.task_velocity.as_slice(),
+            problem.preferred.as_slice(),
+            problem.weights.as_slice(),
+        );
         let y = self.task_rhs.as_mut_slice();
-        y.copy_from_slice(problem.task_velocity.as_slice());
-        for (column, &v0) in columns().zip(problem.preferred.as_slice().iter()) {
-            y.iter_mut()
-                .zip(column)
-                .for_each(|(yi, &jij)| *yi -= jij * v0);
+        match m {
+            3 => task_residual(j_values, b, v0, y, 3),
+            6 => task_residual(j_values, b, v0, y, 6),
+            m => task_residual(j_values, b, v0, y, m),
         }
         cholesky_solve_in_place(&self.factor, &self.inverse_diagonal, &mut self.task_rhs);
-        let y = self.task_rhs.as_slice();
-        let r = self.residual.as_mut_slice();
-        r.iter_mut()
-            .zip(problem.task_velocity.as_slice().iter())
-            .for_each(|(ri, &bi)| *ri = -bi);
-        v.copy_from(&problem.preferred);
-        for ((vj, column), &weight) in v
-            .as_mut_slice()
-            .iter_mut()
-            .zip(columns())
-            .zip(problem.weights.as_slice().iter())
-        {
-            let projected: f64 = column.iter().zip(y).map(|(&jij, &yi)| jij * yi).sum();
-            *vj += projected / weight;
-            r.iter_mut()
-                .zip(column)
-                .for_each(|(ri, &jij)| *ri += jij * *vj);
+        let (y, r, out) = (
+            self.task_rhs.as_slice(),
+            self.residual.as_mut_slice(),
+            v.as_mut_slice(),
+        );
+        match m {
+            3 => back_project(j_values, b, v0, w, y, out, r, 3),
+            6 => back_project(j_values, b, v0, w, y, out, r, 6),
+            m => back_project(j_values, b, v0, w, y, out, r, m),
         }
         let (bound_violations, worst_bound_violation) =
             bound_violations(problem, v, &mut self.violated);
@@ -271,4 +267,50 @@ pub fn row_violations(
         .fold((0, 0.0), |(count, worst), &x| {
             (count + 1, f64::max(worst, x))
         })
+}
+
+/// `y = b - J v0` over the column-major values of `J` (m rows).
+#[inline(always)]
+fn task_residual(jacobian: &[f64], b: &[f64], v0: &[f64], y: &mut [f64], m: usize) {
+    y.copy_from_slice(b);
+    if m == 0 {
+        return;
+    }
+    for (column, &v0j) in jacobian.chunks_exact(m).zip(v0) {
+        for i in 0..m {
+            y[i] -= column[i] * v0j;
+        }
+    }
+}
+
+/// `v = v0 + M^-1 J^T y` and the task residual `r = J v - b`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn back_project(
+    jacobian: &[f64],
+    b: &[f64],
+    v0: &[f64],
+    w: &[f64],
+    y: &[f64],
+    v: &mut [f64],
+    r: &mut [f64],
+    m: usize,
+) {
+    for i in 0..m {
+        r[i] = -b[i];
+    }
+    if m == 0 {
+        v.copy_from_slice(v0);
+        return;
+    }
+    for (j, column) in jacobian.chunks_exact(m).enumerate() {
+        let mut projected = 0.0;
+        for i in 0..m {
+            projected += column[i] * y[i];
+        }
+        v[j] = v0[j] + projected / w[j];
+        for i in 0..m {
+            r[i] += column[i] * v[j];
+        }
+    }
 }
