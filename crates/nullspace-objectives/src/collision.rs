@@ -4,7 +4,7 @@
 //! manifest's footprint and capsules); obstacles come from the scenario. This is the one
 //! place that converts between nalgebra and parry's glam types.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use nullspace_kinematics::{KinematicsData, Primitive, Robot};
@@ -128,6 +128,18 @@ pub struct CollisionScene {
     bodies: Vec<Body>,
     obstacles: Vec<Obstacle>,
     obstacle_shapes: Vec<SharedShape>,
+    cache: Mutex<ProximityCache>,
+}
+
+/// The last distance query: every objective, constraint and the clearance monitor of a step
+/// asks at the same `q`, so the scene answers all of them from one query.
+#[derive(Default)]
+struct ProximityCache {
+    q: Vec<f64>,
+    /// The largest distance any caller has asked about; queries look this far.
+    reach: f64,
+    valid: bool,
+    pairs: Vec<Proximity>,
 }
 
 /// Parry's cylinders and capsules run along y; URDF's along z.
@@ -204,6 +216,7 @@ impl CollisionScene {
             bodies,
             obstacles,
             obstacle_shapes,
+            cache: Mutex::new(ProximityCache::default()),
         })
     }
 
@@ -234,6 +247,10 @@ impl CollisionScene {
     }
 
     /// Writes every body-obstacle pair closer than `within` into `out` (cleared first).
+    ///
+    /// The parry queries of one configuration are made once and shared by every caller
+    /// (objectives, constraints, the clearance monitor); `q` must be the configuration `data`
+    /// was computed at.
     pub fn proximities(
         &self,
         data: &KinematicsData,
@@ -241,6 +258,31 @@ impl CollisionScene {
         within: f64,
         out: &mut Vec<Proximity>,
     ) {
+        out.clear();
+        let mut cache = self
+            .cache
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let fresh = cache.valid && cache.reach >= within && cache.q.as_slice() == q;
+        if !fresh {
+            cache.reach = cache.reach.max(within);
+            let reach = cache.reach;
+            let ProximityCache {
+                q: cached_q,
+                pairs,
+                valid,
+                ..
+            } = &mut *cache;
+            cached_q.clear();
+            cached_q.extend_from_slice(q);
+            self.query(data, q, reach, pairs);
+            *valid = true;
+        }
+        out.extend(cache.pairs.iter().filter(|p| p.distance < within));
+    }
+
+    /// Every body-obstacle pair closer than `within`, from parry.
+    fn query(&self, data: &KinematicsData, q: &[f64], within: f64, out: &mut Vec<Proximity>) {
         out.clear();
         for (b, body) in self.bodies.iter().enumerate() {
             let pose = to_pose(&self.body_pose(data, q, b));

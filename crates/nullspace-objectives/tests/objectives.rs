@@ -358,3 +358,32 @@ fn manipulability_gradient_vanishes_at_a_maximum() {
         }
     }
 }
+
+#[test]
+fn shared_distance_queries_answer_like_fresh_ones() {
+    // One scene serves several callers per step; whatever the order of their distances and
+    // configurations, each gets what a scene of its own would give.
+    let obstacles = || {
+        vec![
+            Obstacle::vertical_cylinder("a", 0.8, 0.2, 0.1, 0.15),
+            Obstacle::vertical_cylinder("b", 1.6, -0.4, 0.1, 0.15),
+        ]
+    };
+    let shared = scene(obstacles());
+    let robot = shared.robot().clone();
+    let mut data = robot.new_data();
+    let configurations = [
+        [0.0, 0.0, 0.0, 0.0, 1.0, -1.0],
+        [0.3, -0.1, 0.4, 0.5, 0.8, -0.6],
+    ];
+    for q in configurations {
+        robot.compute(&q, &mut data).unwrap();
+        for within in [0.3, 2.0, 0.5, 100.0, 0.1] {
+            let (mut cached, mut fresh) = (Vec::new(), Vec::new());
+            shared.proximities(&data, &q, within, &mut cached);
+            scene(obstacles()).proximities(&data, &q, within, &mut fresh);
+            assert_eq!(cached, fresh, "within {within} at {q:?}");
+            assert!(cached.iter().all(|p| p.distance < within));
+        }
+    }
+}
