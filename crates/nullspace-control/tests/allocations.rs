@@ -127,3 +127,31 @@ fn counter_sees_allocations() {
     });
     assert!(count >= 1);
 }
+
+#[test]
+fn qp_step_on_its_fast_path_allocates_nothing() {
+    let model: Arc<dyn KinematicModel> = Arc::new(AkashaModel::default());
+    let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+    let qp = nullspace_solvers::ClarabelQp::default();
+    let mut controller = TrackingController::new(model, task, 0.1, Box::new(qp)).unwrap();
+    // Far from every limit, with a nearby target: the closed form keeps every bound.
+    let q = [0.0, 0.0, 0.0, 0.0, 1.2, -1.0];
+    let target = Isometry3::from_parts(
+        Translation3::new(0.55, 0.0, 0.55),
+        UnitQuaternion::identity(),
+    );
+    let first = controller.step(&q, None, &target, &target).unwrap();
+    assert!(first.report.closed_form);
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            assert!(
+                controller
+                    .step(&q, None, &target, &target)
+                    .unwrap()
+                    .report
+                    .closed_form
+            );
+        }
+    });
+    assert_eq!(count, 0);
+}

@@ -103,6 +103,7 @@ pub struct ClarabelQp {
     b: Vec<f64>,
     violated: Vec<usize>,
     row_values: DVector<f64>,
+    residual: DVector<f64>,
     polisher: Polisher,
 }
 
@@ -138,6 +139,7 @@ impl ClarabelQp {
             b: Vec::new(),
             violated: Vec::new(),
             row_values: DVector::zeros(0),
+            residual: DVector::zeros(0),
             polisher: Polisher::default(),
         }
     }
@@ -365,7 +367,12 @@ impl RedundancySolver for ClarabelQp {
         } else {
             solution.x[n..].iter().map(|s| s * s).sum::<f64>().sqrt()
         };
-        let residual_norm = (&problem.jacobian * &*v - &problem.task_velocity).norm();
+        if self.residual.len() != m {
+            self.residual = DVector::zeros(m);
+        }
+        self.residual.copy_from(&problem.task_velocity);
+        self.residual.gemv(1.0, &problem.jacobian, v, -1.0);
+        let residual_norm = self.residual.norm();
         let iterations = solution.iterations;
         let (bound_count, worst_bound) = bound_violations(problem, v, &mut self.violated);
         if self.row_values.len() != shape.rows {
