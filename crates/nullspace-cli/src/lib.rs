@@ -11,7 +11,7 @@ pub mod scenario;
 
 use std::path::{Path, PathBuf};
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
 pub use error::CliError;
 
@@ -24,59 +24,72 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// What `run` and `compare` share: the scenario, its overrides and where to write.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
+    /// Scenario file (default: robots/akasha/experiment1.toml).
+    pub scenario: Option<PathBuf>,
+    /// Output folder (default: `out/<scenario name>`, with `-compare` for compare).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Plant: design, euler or exact.
+    #[arg(long)]
+    pub plant: Option<String>,
+    /// Override a scenario field by its dotted path, e.g. --set task.gains=[0.8,0.8,0.8].
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Write no figures and no report.html (batch use).
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// What `inspect` and `check` share: the robot and its chain.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// A robot.toml manifest or a bare .urdf.
+    pub robot: PathBuf,
+    /// Base link (bare URDF: default the root link; manifest: replaces its base link).
+    #[arg(long)]
+    pub base: Option<String>,
+    /// Tip link (required for a bare URDF; replaces a manifest's tip link).
+    #[arg(long)]
+    pub tip: Option<String>,
+}
+
+impl RobotArgs {
+    fn load(&self) -> Result<nullspace_kinematics::Robot, CliError> {
+        commands::inspect::robot(&self.robot, self.base.as_deref(), self.tip.as_deref())
+    }
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Simulate a scenario; write summary.json and trajectory.csv (default: AKASHA experiment 1).
+    /// Simulate a scenario; write summary.json, trajectory.csv, figures and report.html
+    /// (default: AKASHA experiment 1).
     Run {
-        /// Scenario file (default: robots/akasha/experiment1.toml).
-        scenario: Option<PathBuf>,
-        /// Output folder (default: `out/<scenario name>`).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        /// Scenario, overrides, output.
+        #[command(flatten)]
+        args: ScenarioArgs,
         /// Solver: pseudo-inverse or qp.
         #[arg(long)]
         solver: Option<String>,
-        /// Plant: design, euler or exact.
-        #[arg(long)]
-        plant: Option<String>,
-        /// Override a scenario field by its dotted path, e.g. --set task.gains=[0.8,0.8,0.8].
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// Write no figures and no report.html (batch use).
-        #[arg(long)]
-        no_plots: bool,
     },
-    /// Run a scenario once per solver; write one folder each, comparison.json and comparison.md.
+    /// Run a scenario once per solver; write one folder each, comparison.json, comparison.md
+    /// and one report with the solvers overlaid.
     Compare {
-        /// Scenario file (default: robots/akasha/experiment1.toml).
-        scenario: Option<PathBuf>,
-        /// Output folder (default: `out/<scenario name>-compare`).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        /// Scenario, overrides, output.
+        #[command(flatten)]
+        args: ScenarioArgs,
         /// Solvers, comma separated.
         #[arg(long, value_delimiter = ',', default_value = "pseudo-inverse,qp")]
         solvers: Vec<String>,
-        /// Plant: design, euler or exact.
-        #[arg(long)]
-        plant: Option<String>,
-        /// Override a scenario field by its dotted path, for every run.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// Write no figures and no report.html (batch use).
-        #[arg(long)]
-        no_plots: bool,
     },
     /// Forward kinematics, Jacobian and manipulability of a robot at a configuration.
     Inspect {
-        /// A robot.toml manifest or a bare .urdf.
-        robot: PathBuf,
-        /// Base link (bare URDF: default the root link; manifest: replaces its base link).
-        #[arg(long)]
-        base: Option<String>,
-        /// Tip link (required for a bare URDF; replaces a manifest's tip link).
-        #[arg(long)]
-        tip: Option<String>,
+        /// The robot and its chain.
+        #[command(flatten)]
+        robot: RobotArgs,
         /// Coordinates, comma separated (numbers or expressions such as 2*pi/3); default zeros.
         #[arg(long, allow_hyphen_values = true)]
         q: Option<String>,
@@ -86,14 +99,9 @@ pub enum Command {
     },
     /// Load a robot and print its chain, coordinates, inputs and limits, or why it cannot load.
     Check {
-        /// A robot.toml manifest or a bare .urdf.
-        robot: PathBuf,
-        /// Base link (bare URDF: default the root link; manifest: replaces its base link).
-        #[arg(long)]
-        base: Option<String>,
-        /// Tip link (required for a bare URDF; replaces a manifest's tip link).
-        #[arg(long)]
-        tip: Option<String>,
+        /// The robot and its chain.
+        #[command(flatten)]
+        robot: RobotArgs,
     },
 }
 
@@ -111,50 +119,26 @@ pub fn default_scenario() -> PathBuf {
 /// Runs a parsed command line and returns what to print on standard output.
 pub fn execute(cli: Cli) -> Result<String, CliError> {
     match cli.command {
-        Command::Run {
-            scenario,
-            out,
+        Command::Run { args, solver } => commands::run::run(&commands::run::RunOptions {
+            scenario: args.scenario.unwrap_or_else(default_scenario),
+            out: args.out,
             solver,
-            plant,
-            sets,
-            no_plots,
-        } => {
-            let options = commands::run::RunOptions {
-                scenario: scenario.unwrap_or_else(default_scenario),
-                out,
-                solver,
-                plant,
-                sets,
-                no_plots,
-            };
-            commands::run::run(&options)
-        }
-        Command::Compare {
-            scenario,
-            out,
-            solvers,
-            plant,
-            sets,
-            no_plots,
-        } => {
-            let options = commands::compare::CompareOptions {
-                scenario: scenario.unwrap_or_else(default_scenario),
-                out,
+            plant: args.plant,
+            sets: args.sets,
+            no_plots: args.no_plots,
+        }),
+        Command::Compare { args, solvers } => {
+            commands::compare::compare(&commands::compare::CompareOptions {
+                scenario: args.scenario.unwrap_or_else(default_scenario),
+                out: args.out,
                 solvers,
-                plant,
-                sets,
-                no_plots,
-            };
-            commands::compare::compare(&options)
+                plant: args.plant,
+                sets: args.sets,
+                no_plots: args.no_plots,
+            })
         }
-        Command::Inspect {
-            robot,
-            base,
-            tip,
-            q,
-            json,
-        } => {
-            let robot = commands::inspect::robot(&robot, base.as_deref(), tip.as_deref())?;
+        Command::Inspect { robot, q, json } => {
+            let robot = robot.load()?;
             let q = commands::inspect::parse_configuration(&robot, q.as_deref())?;
             if json {
                 let value = commands::inspect::inspect_json(&robot, &q)?;
@@ -166,9 +150,6 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 commands::inspect::inspect_text(&robot, &q)
             }
         }
-        Command::Check { robot, base, tip } => {
-            let robot = commands::inspect::robot(&robot, base.as_deref(), tip.as_deref())?;
-            Ok(commands::inspect::check_text(&robot))
-        }
+        Command::Check { robot } => Ok(commands::inspect::check_text(&robot.load()?)),
     }
 }

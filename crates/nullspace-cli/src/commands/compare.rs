@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use crate::commands::run::{RunOptions, RunResult, files, simulate};
+use crate::scenario::SolverKind;
 use crate::{CliError, output};
 
 /// Options of `nullspace compare`.
@@ -200,11 +201,7 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
     // One folder per solver, named as the summary names it (`pinv` is `pseudo-inverse`).
     let mut solvers: Vec<String> = Vec::with_capacity(requested.len());
     for name in requested {
-        let canonical = if name == "pinv" {
-            "pseudo-inverse".to_string()
-        } else {
-            name
-        };
+        let canonical = SolverKind::from_name(&name).map_or(name, |kind| kind.name().to_string());
         if solvers.contains(&canonical) {
             return Err(CliError::Option {
                 option: "--solvers",

@@ -36,10 +36,40 @@ pub struct Scenario {
     pub q0: Vec<f64>,
     /// Plant kind.
     pub plant: PlantKind,
+    /// Solver kind.
+    pub solver: SolverKind,
 }
 
-/// Solvers known to the command line.
-pub const SOLVERS: &str = "pseudo-inverse, qp";
+/// The solvers a scenario can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// The closed form (`pseudo-inverse`, or `pinv`).
+    PseudoInverse,
+    /// The Clarabel QP (`qp`).
+    Qp,
+}
+
+impl SolverKind {
+    /// Every name, for messages.
+    pub const NAMES: &'static str = "pseudo-inverse (or pinv), qp";
+
+    /// The solver called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "pseudo-inverse" | "pinv" => Some(SolverKind::PseudoInverse),
+            "qp" => Some(SolverKind::Qp),
+            _ => None,
+        }
+    }
+
+    /// The name summaries and folders use.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::PseudoInverse => "pseudo-inverse",
+            SolverKind::Qp => "qp",
+        }
+    }
+}
 
 impl Scenario {
     /// Reads `path`, applies `--set` overrides, and validates everything that can be checked
@@ -90,13 +120,17 @@ impl Scenario {
         }
         let plant =
             PlantKind::from_name(&spec.plant).map_err(|e| CliError::field(path, "plant", e))?;
-        if !["pseudo-inverse", "pinv", "qp"].contains(&spec.solver.as_str()) {
-            return Err(CliError::field(
+        let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
+            CliError::field(
                 path,
                 "solver",
-                format!("unknown solver `{}` (known: {SOLVERS})", spec.solver),
-            ));
-        }
+                format!(
+                    "unknown solver `{}` (known: {})",
+                    spec.solver,
+                    SolverKind::NAMES
+                ),
+            )
+        })?;
         let folder = path.parent().unwrap_or_else(|| Path::new("."));
         let robot_path = folder.join(&spec.robot);
         let robot = Arc::new(nullspace_kinematics::load_robot(
@@ -112,6 +146,7 @@ impl Scenario {
             robot,
             q0,
             plant,
+            solver,
         })
     }
 
@@ -207,7 +242,7 @@ impl Scenario {
             epsilon: settings.epsilon,
             lambda_max: settings.lambda_max,
         };
-        if self.spec.solver != "qp" {
+        if self.solver == SolverKind::PseudoInverse {
             return Ok(Box::new(PseudoInverse::with_damping(damping)));
         }
         // [qp] is only read when the QP runs.
