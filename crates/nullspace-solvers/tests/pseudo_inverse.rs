@@ -108,9 +108,14 @@ proptest! {
         let mut v = DVector::zeros(p.inputs());
         let report = PseudoInverse::default().solve(&p, &mut v).unwrap();
         prop_assert!(v.iter().all(|x| x.is_finite()));
-        // |M^-1 J^T (G + l^2 I)^-1 r| <= |r| / (2 lambda) for the damped part, lambda >= tiny.
-        let bound = p.preferred.norm() + (p.task_velocity.norm() + p.jacobian.norm() * p.preferred.norm()) / (2.0 * 1e-4) ;
-        prop_assert!(v.norm() <= bound);
+        // v - v0 = J^T (J J^T + lambda^2 I)^-1 r with r = b - J v0. Each singular value s of J
+        // contributes at most s / (s^2 + lambda^2) |r|: 1/s <= 1/eps above the threshold and, with
+        // lambda^2 = lambda_max^2 (1 - s_min^2 / eps^2) below it, s / lambda_max^2 <= eps / lambda_max^2.
+        let damping = nullspace_solvers::Damping::default();
+        let gain = (1.0 / damping.epsilon).max(damping.epsilon / (damping.lambda_max * damping.lambda_max));
+        let r = &p.task_velocity - &p.jacobian * &p.preferred;
+        let step = (&v - &p.preferred).norm();
+        prop_assert!(step <= gain * r.norm() * (1.0 + 1e-9) + 1e-12, "|v - v0| = {step} > {gain} |r| = {}", gain * r.norm());
         if m > 1 || zero_row {
             prop_assert_eq!(report.status, SolveStatus::Damped);
             prop_assert!(report.damping > 0.0);
