@@ -2,32 +2,25 @@
 //! the tool keeps tracking; without avoidance the platform collides; the manipulability
 //! gradient raises the mean manipulability.
 
+mod support;
+
 use std::fs;
-use std::process::Command;
 
 use serde_json::Value;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+use support::nullspace;
 
 fn summary(args: &[&str]) -> Value {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
-        .args([
-            "run",
-            "robots/akasha/experiment2.toml",
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let mut all = vec![
+        "run",
+        "robots/akasha/experiment2.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend_from_slice(args);
+    nullspace(&all);
     let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
     assert!(
         csv.lines()

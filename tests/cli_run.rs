@@ -1,26 +1,13 @@
 //! `nullspace run`, `inspect` and `check` end to end: files and formats of docs/design.md section 6.
 
+mod support;
+
 use std::fs;
-use std::process::Command;
 
 use nullspace_kinematics::{AkashaModel, KinematicModel};
 use serde_json::Value;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-
-fn nullspace(args: &[&str]) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "nullspace {args:?} failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8(output.stdout).unwrap()
-}
+use support::{ROOT, nullspace};
 
 #[test]
 fn run_writes_summary_and_trajectory_in_the_documented_format() {

@@ -2,11 +2,13 @@
 //! and a screenshot is taken. Skipped, with a message, only when Chromium is not installed
 //! (`.ci/run` installs Debian's `chromium`).
 
+mod support;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+use support::nullspace;
 const FIGURES: [&str; 8] = [
     "strobe_top",
     "strobe_3d",
@@ -48,18 +50,9 @@ fn headless(browser: &Path, profile: &Path, args: &[&str]) -> std::process::Outp
 }
 
 fn report(args: &[&str], out: &Path) {
-    let status = Command::new(env!("CARGO_BIN_EXE_nullspace"))
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
+    let mut all = args.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
+    nullspace(&all);
 }
 
 #[test]

@@ -3,9 +3,10 @@
 //! A counting global allocator wraps the system one; this file is its own test binary, so no
 //! other test shares the counter. Only allocations made by this thread are counted.
 
+mod support;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::f64::consts::PI;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
@@ -13,6 +14,7 @@ use nullspace_control::{ExpressionTrajectory, Task, TaskKind, TrackingController
 use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
 use nullspace_objectives::Posture;
 use nullspace_solvers::PseudoInverse;
+use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0};
 
 thread_local! {
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
@@ -71,20 +73,8 @@ fn akasha_step_allocates_nothing() {
         Arc::new(akasha_urdf),
     ] {
         let mut controller = controller(model, TaskKind::Position);
-        let trajectory = ExpressionTrajectory::position([
-            "0.5 + 0.2*t",
-            "0.3*sin(0.4*t)",
-            "0.5 + 0.1*sin(0.4*t)",
-        ])
-        .unwrap();
-        let q = [
-            0.0,
-            0.0,
-            0.0,
-            -29.0 * PI / 36.0,
-            2.0 * PI / 3.0,
-            4.0 * PI / 9.0,
-        ];
+        let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
+        let q = EXPERIMENT1_Q0;
         // The first step may size solver buffers; every later one must not allocate.
         let target = trajectory.sample(0.0).unwrap();
         controller.step(&q, None, &target, &target).unwrap();

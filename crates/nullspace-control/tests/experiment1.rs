@@ -1,25 +1,17 @@
 //! The paper's experiment 1 on AKASHA: the stability result e(k+1) = W e(k) under the design
 //! plant, and convergence of the honest (exact) plant as T0 shrinks.
 
-use std::f64::consts::PI;
+mod support;
+
 use std::sync::Arc;
+use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0, experiment1_posture};
 
 use nullspace_control::{
     Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog, Task, TaskKind,
     TrackingController,
 };
 use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
-use nullspace_objectives::Posture;
 use nullspace_solvers::PseudoInverse;
-
-const Q0: [f64; 6] = [
-    0.0,
-    0.0,
-    0.0,
-    -29.0 * PI / 36.0,
-    2.0 * PI / 3.0,
-    4.0 * PI / 9.0,
-];
 
 fn experiment1(
     model: Arc<dyn KinematicModel>,
@@ -36,21 +28,15 @@ fn experiment1(
         Box::new(PseudoInverse::default()),
     )
     .unwrap();
-    let posture = Posture::new(
-        model.as_ref(),
-        &[("q1", 0.0, 1.0), ("q2", 1.22, 1.0), ("q3", -1.05, 1.0)],
-    )
-    .unwrap();
+    let posture = experiment1_posture(model.as_ref());
     controller.add_objective(1.0, Box::new(posture)).unwrap();
-    let trajectory =
-        ExpressionTrajectory::position(["0.5 + 0.2*t", "0.3*sin(0.4*t)", "0.5 + 0.1*sin(0.4*t)"])
-            .unwrap();
+    let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
     Simulation::new(
         controller,
         Box::new(trajectory),
         plant,
         Actuator::default(),
-        &Q0,
+        &EXPERIMENT1_Q0,
         duration,
     )
     .unwrap()

@@ -1,27 +1,19 @@
 //! The QP keeps every limit over whole runs (exact plant), drives a joint back inside its range,
 //! relaxes impossible tasks through the slack, and falls back safely when Clarabel fails.
 
-use std::f64::consts::PI;
+mod support;
+
 use std::sync::Arc;
+use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0, experiment1_posture};
 
 use nullspace_control::{
     Actuator, ExpressionTrajectory, LIMIT_TOLERANCE, Metrics, PlantKind, Simulation, SimulationLog,
     Task, TaskKind, TrackingController,
 };
 use nullspace_kinematics::{AkashaModel, KinematicModel, Limits};
-use nullspace_objectives::Posture;
 use nullspace_solvers::{ClarabelQp, QpSettings, RedundancySolver};
 use proptest::prelude::*;
 
-const EXPERIMENT1: [&str; 3] = ["0.5 + 0.2*t", "0.3*sin(0.4*t)", "0.5 + 0.1*sin(0.4*t)"];
-const Q0: [f64; 6] = [
-    0.0,
-    0.0,
-    0.0,
-    -29.0 * PI / 36.0,
-    2.0 * PI / 3.0,
-    4.0 * PI / 9.0,
-];
 /// Clarabel's feasibility tolerance, scaled by a period: the most a solved bound can be missed by.
 const SOLVER_TOLERANCE: f64 = 1e-7;
 
@@ -35,11 +27,7 @@ fn run(
     let model: Arc<dyn KinematicModel> = Arc::new(AkashaModel::default());
     let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
     let mut controller = TrackingController::new(model.clone(), task, 0.1, solver).unwrap();
-    let posture = Posture::new(
-        model.as_ref(),
-        &[("q1", 0.0, 1.0), ("q2", 1.22, 1.0), ("q3", -1.05, 1.0)],
-    )
-    .unwrap();
+    let posture = experiment1_posture(model.as_ref());
     controller.add_objective(1.0, Box::new(posture)).unwrap();
     if let Some(a) = accel {
         controller.set_acceleration_limits(&[a; 5]).unwrap();
@@ -85,15 +73,15 @@ fn experiment1_keeps_every_limit_and_still_tracks() {
     let limits = AkashaModel::default().limits().clone();
     let closed = run(
         Box::new(nullspace_solvers::PseudoInverse::default()),
-        EXPERIMENT1,
-        &Q0,
+        EXPERIMENT1_PATH,
+        &EXPERIMENT1_Q0,
         30.0,
         None,
     );
     let qp = run(
         Box::new(ClarabelQp::default()),
-        EXPERIMENT1,
-        &Q0,
+        EXPERIMENT1_PATH,
+        &EXPERIMENT1_Q0,
         30.0,
         None,
     );
@@ -138,11 +126,11 @@ proptest! {
 #[test]
 fn a_joint_started_outside_its_range_is_driven_back_inside() {
     let limits = AkashaModel::default().limits().clone();
-    let mut q0 = Q0;
+    let mut q0 = EXPERIMENT1_Q0;
     q0[4] = limits.position_upper[4] + 0.1; // q2 0.1 rad above its upper limit
     let log = run(
         Box::new(ClarabelQp::default()),
-        EXPERIMENT1,
+        EXPERIMENT1_PATH,
         &q0,
         10.0,
         None,
@@ -165,7 +153,7 @@ fn impossible_tasks_relax_through_the_slack_and_say_so() {
     let log = run(
         Box::new(ClarabelQp::default()),
         ["0.5 + 1.5*t", "0", "0.5"],
-        &Q0,
+        &EXPERIMENT1_Q0,
         6.0,
         None,
     );
@@ -192,7 +180,13 @@ fn clarabel_failures_reach_the_fallback_never_a_nan() {
         fast_path: false,
         ..QpSettings::default()
     });
-    let log = run(Box::new(failing), EXPERIMENT1, &Q0, 5.0, None);
+    let log = run(
+        Box::new(failing),
+        EXPERIMENT1_PATH,
+        &EXPERIMENT1_Q0,
+        5.0,
+        None,
+    );
     let metrics = Metrics::from_log(&log, &limits, 0.9);
     assert_eq!(metrics.fallback_steps, log.rows(), "every step fell back");
     assert!(log.q.iter().chain(&log.v).all(|x| x.is_finite()));
@@ -205,8 +199,8 @@ fn acceleration_limits_bound_the_change_of_command() {
     let accel = 2.0;
     let log = run(
         Box::new(ClarabelQp::default()),
-        EXPERIMENT1,
-        &Q0,
+        EXPERIMENT1_PATH,
+        &EXPERIMENT1_Q0,
         10.0,
         Some(accel),
     );

@@ -1,0 +1,30 @@
+//! The paper's experiment 1, shared by the integration tests of this crate.
+
+#![allow(dead_code)] // each test binary uses part of it
+
+use std::f64::consts::PI;
+
+use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::Posture;
+
+/// Start: platform at the origin, arm at (-29 pi/36, 2 pi/3, 4 pi/9).
+pub const EXPERIMENT1_Q0: [f64; 6] = [
+    0.0,
+    0.0,
+    0.0,
+    -29.0 * PI / 36.0,
+    2.0 * PI / 3.0,
+    4.0 * PI / 9.0,
+];
+
+/// h_d(t) = [0.5 + 0.2 t, 0.3 sin(0.4 t), 0.5 + 0.1 sin(0.4 t)].
+pub const EXPERIMENT1_PATH: [&str; 3] = ["0.5 + 0.2*t", "0.3*sin(0.4*t)", "0.5 + 0.1*sin(0.4*t)"];
+
+/// v0 = H [0, 0, 0 - q1, 1.22 - q2, -1.05 - q3], H = I.
+pub fn experiment1_posture(model: &dyn KinematicModel) -> Posture {
+    Posture::new(
+        model,
+        &[("q1", 0.0, 1.0), ("q2", 1.22, 1.0), ("q3", -1.05, 1.0)],
+    )
+    .unwrap()
+}
