@@ -53,6 +53,9 @@ pub enum CliError {
         /// The control error.
         source: Box<ControlError>,
     },
+    /// The figures or the report could not be drawn.
+    #[error("figures: {0}")]
+    Figures(#[from] nullspace_report::ReportError),
     /// A command-line option is invalid.
     #[error("{option}: {message}")]
     Option {

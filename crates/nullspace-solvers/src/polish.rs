@@ -18,6 +18,16 @@ pub(crate) struct Polisher {
     closed_form: PseudoInverse,
     candidate: DVector<f64>,
     row_values: DVector<f64>,
+    /// Which bound each input is fixed at in the reduced problem.
+    fixed: Vec<Fixed>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+enum Fixed {
+    #[default]
+    Free,
+    Upper,
+    Lower,
 }
 
 impl Polisher {
@@ -51,14 +61,17 @@ impl Polisher {
         reduced.task_velocity.copy_from(&problem.task_velocity);
         reduced.preferred.copy_from(&problem.preferred);
         reduced.weights.copy_from(&problem.weights);
+        self.fixed.clear();
+        self.fixed.resize(n, Fixed::Free);
         for i in 0..n {
-            let bound = if near(approximate[i], problem.upper[i]) {
-                problem.upper[i]
+            let (bound, side) = if near(approximate[i], problem.upper[i]) {
+                (problem.upper[i], Fixed::Upper)
             } else if near(approximate[i], problem.lower[i]) {
-                problem.lower[i]
+                (problem.lower[i], Fixed::Lower)
             } else {
                 continue;
             };
+            self.fixed[i] = side;
             // Fixing v_i = bound: move its column to the right-hand side, and with a zero
             // column the closed form returns v_i = v0_i = bound.
             reduced
@@ -84,12 +97,13 @@ impl Polisher {
             // KKT: M (v - v0) - J^T y + mu_upper - mu_lower = 0 with mu >= 0.
             let pull = problem.jacobian.column(i).dot(multipliers)
                 - problem.weights[i] * (v - problem.preferred[i]);
-            let at_upper =
-                reduced.jacobian.column(i).iter().all(|&x| x == 0.0) && v == problem.upper[i];
-            let at_lower =
-                reduced.jacobian.column(i).iter().all(|&x| x == 0.0) && v == problem.lower[i];
             let scale = 1e-7 * (1.0 + pull.abs());
-            if (at_upper && pull < -scale) || (at_lower && pull > scale) {
+            let wrong_sign = match self.fixed[i] {
+                Fixed::Upper => pull < -scale,
+                Fixed::Lower => pull > scale,
+                Fixed::Free => false,
+            };
+            if wrong_sign {
                 return None;
             }
         }

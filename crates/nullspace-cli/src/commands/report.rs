@@ -44,10 +44,7 @@ pub fn files(
         table: table_cells(&summaries),
         scenario: first.scenario_text.clone(),
     };
-    let figures = nullspace_report::render(&input).map_err(|e| CliError::Option {
-        option: "figures",
-        message: e.to_string(),
-    })?;
+    let figures = nullspace_report::render(&input)?;
     let mut files = Vec::with_capacity(2 * figures.len() + 1);
     files.push((
         prefix.join("report.html"),
