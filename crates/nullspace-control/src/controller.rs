@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 use nullspace_objectives::{Constraint, Objective, ObjectiveContext};
 use nullspace_solvers::{
-    PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
+    MIN_WEIGHT, PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
     VelocityProblem,
 };
 
@@ -142,11 +142,14 @@ impl TrackingController {
                 expected: "one weight per input",
             });
         }
-        if let Some(&w) = weights.iter().find(|w| !(**w > 0.0 && w.is_finite())) {
+        if let Some(&w) = weights
+            .iter()
+            .find(|w| !(**w >= MIN_WEIGHT && w.is_finite()))
+        {
             return Err(ControlError::InvalidParameter {
                 field: "input weight",
                 value: w,
-                expected: "weights must be positive and finite",
+                expected: "weights must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite",
             });
         }
         self.problem.weights.copy_from_slice(weights);
@@ -298,9 +301,21 @@ impl TrackingController {
         );
         let (report, failure) = match self.solver.solve(&self.problem, &mut self.command) {
             Ok(report) => (report, None),
-            Err(SolverError::QpFailed { status, iterations }) => {
-                // Safe command: the closed form scaled into the bounds.
-                let mut report = self.fallback.solve(&self.problem, &mut self.command)?;
+            Err(failure) if failure.is_solver_failure() => {
+                let (status, iterations) = match failure {
+                    SolverError::QpFailed { status, iterations } => (status, iterations),
+                    _ => (QpFailure::NumericalError, 0),
+                };
+                // Safe command: the closed form scaled into the bounds, or a stop (zero, held
+                // inside the bounds) when even the closed form overflows.
+                let mut report = match self.fallback.solve(&self.problem, &mut self.command) {
+                    Ok(report) => report,
+                    Err(SolverError::Overflow { .. }) => {
+                        self.command.fill(0.0);
+                        stop_report()
+                    }
+                    Err(invalid) => return Err(invalid.into()),
+                };
                 scale_into_bounds(&mut self.command, &self.problem);
                 // The command sent is inside the bounds; only rows may still be broken.
                 report.bound_violations = 0;
@@ -317,5 +332,22 @@ impl TrackingController {
             error: self.task.error(desired_now, &actual),
             failure,
         })
+    }
+}
+
+/// The report of a stop command sent because no solver could compute a finite one.
+fn stop_report() -> SolveReport {
+    SolveReport {
+        status: SolveStatus::Fallback,
+        iterations: 0,
+        closed_form: false,
+        damping: 0.0,
+        min_eigenvalue: f64::NAN,
+        residual_norm: f64::INFINITY,
+        slack_norm: 0.0,
+        bound_violations: 0,
+        worst_bound_violation: 0.0,
+        row_violations: 0,
+        worst_row_violation: 0.0,
     }
 }

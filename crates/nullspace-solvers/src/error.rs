@@ -23,9 +23,9 @@ pub enum SolverError {
         /// The value.
         value: f64,
     },
-    /// An input weight is not strictly positive.
+    /// An input weight is not strictly positive and finite, or so small that `1 / w` overflows.
     #[error(
-        "velocity problem: weight {index} is {value}; input weights must be positive and finite"
+        "velocity problem: weight {index} is {value}; input weights must be positive and finite, and at least {MIN_WEIGHT:e} so that 1/w is finite"
     )]
     InvalidWeight {
         /// Input index.
@@ -44,6 +44,15 @@ pub enum SolverError {
         lower: f64,
         /// Upper bound.
         upper: f64,
+    },
+    /// A valid problem whose answer does not fit in `f64`: its numbers are so large (or the
+    /// Jacobian so weak against them) that an intermediate result overflowed.
+    #[error(
+        "velocity problem: {what} overflows f64 (the task, Jacobian or weights span too many orders of magnitude)"
+    )]
+    Overflow {
+        /// Which intermediate result overflowed.
+        what: &'static str,
     },
     /// The QP solver stopped without a usable answer; the status says why.
     #[error("QP solver failed after {iterations} iterations: {status}")]
@@ -68,11 +77,18 @@ pub enum SolverError {
     },
 }
 
+/// The smallest input weight accepted, the smallest normal `f64` (about 2.2e-308): far enough
+/// above the subnormals that `1 / w` (about 4.5e307) is finite.
+pub const MIN_WEIGHT: f64 = f64::MIN_POSITIVE;
+
 impl SolverError {
     /// Whether the solver ran and failed on a valid problem (so a fallback command makes sense),
     /// as opposed to being given an invalid problem.
     pub fn is_solver_failure(&self) -> bool {
-        matches!(self, SolverError::QpFailed { .. })
+        matches!(
+            self,
+            SolverError::QpFailed { .. } | SolverError::Overflow { .. }
+        )
     }
 }
 

@@ -16,7 +16,7 @@ mod pseudo_inverse;
 mod qp;
 mod report;
 
-pub use error::{QpFailure, SolverError};
+pub use error::{MIN_WEIGHT, QpFailure, SolverError};
 pub use problem::VelocityProblem;
 pub use pseudo_inverse::{Damping, PseudoInverse, bound_violations, row_violations};
 pub use qp::{ClarabelQp, QpSettings};

@@ -3,6 +3,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::SolverError;
+use crate::error::MIN_WEIGHT;
 
 /// One step's redundancy-resolution problem (docs/design.md section 4):
 ///
@@ -118,17 +119,18 @@ impl VelocityProblem {
             self.constraint_matrix.as_slice(),
         )?;
         finite("constraint bound h", self.constraint_bound.as_slice())?;
+        let valid_weight = |w: f64| w.is_finite() && w >= MIN_WEIGHT;
         let weights_ok = self
             .weights
             .as_slice()
             .iter()
-            .fold(true, |ok, &w| ok & (w > 0.0) & w.is_finite());
+            .fold(true, |ok, &w| ok & valid_weight(w));
         if let Some(index) = (!weights_ok)
             .then(|| {
                 self.weights
                     .as_slice()
                     .iter()
-                    .position(|&w| !(w > 0.0 && w.is_finite()))
+                    .position(|&w| !valid_weight(w))
             })
             .flatten()
         {

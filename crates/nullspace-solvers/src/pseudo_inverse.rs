@@ -117,9 +117,19 @@ impl PseudoInverse {
     }
 
     /// Factors `J M^-1 J^T + lambda^2 I` into `self.factor`; returns `(lambda^2, sigma^2 estimate)`.
-    fn factor_gram(&mut self) -> (f64, f64) {
-        self.factor.copy_from(&self.gram);
+    ///
+    /// Bounded: a Gram matrix that overflowed is refused before any factorisation, and the
+    /// rounding guard below adds damping a bounded number of times (each try multiplies it by
+    /// ten from `eps (1 + trace)`, so a finite positive semi-definite matrix is definite long
+    /// before the last try).
+    fn factor_gram(&mut self) -> Result<(f64, f64), SolverError> {
         let trace = self.gram.trace();
+        if !trace.is_finite() {
+            return Err(SolverError::Overflow {
+                what: "the task Gram matrix J M^-1 J^T",
+            });
+        }
+        self.factor.copy_from(&self.gram);
         let eps2 = self.damping.epsilon * self.damping.epsilon;
         if cholesky_in_place(&mut self.factor, &mut self.inverse_diagonal) {
             let bound = min_eigenvalue_lower_bound(
@@ -128,26 +138,37 @@ impl PseudoInverse {
                 &mut self.inverse_column,
             );
             if bound >= eps2 {
-                return (0.0, bound);
+                return Ok((0.0, bound));
             }
         }
         // Near (or at) a singularity: the exact smallest eigenvalue sets the damping.
         self.factor.copy_from(&self.gram);
         let sigma2 = min_eigenvalue_in_place(&mut self.factor).max(0.0);
         let mut lambda2 = self.damping.lambda_squared(sigma2);
-        loop {
+        for _ in 0..MAX_DAMPING_TRIES {
             self.factor.copy_from(&self.gram);
             for i in 0..self.factor.nrows() {
                 self.factor[(i, i)] += lambda2;
             }
             if cholesky_in_place(&mut self.factor, &mut self.inverse_diagonal) {
-                return (lambda2, sigma2);
+                return Ok((lambda2, sigma2));
             }
             // Rounding left the matrix indefinite: add the least damping that makes it definite.
             lambda2 = (lambda2 * 10.0).max(f64::EPSILON * (1.0 + trace));
+            if !lambda2.is_finite() {
+                break;
+            }
         }
+        Err(SolverError::Overflow {
+            what: "the damped task Gram matrix J M^-1 J^T + lambda^2 I",
+        })
     }
 }
+
+/// How many times the rounding guard of `factor_gram` may raise the damping: from
+/// `eps (1 + trace)` by tenfold steps, 40 tries reach `1e24 (1 + trace)`, far past any
+/// eigenvalue of the matrix.
+const MAX_DAMPING_TRIES: usize = 40;
 
 impl RedundancySolver for PseudoInverse {
     fn name(&self) -> &'static str {
@@ -175,7 +196,7 @@ impl RedundancySolver for PseudoInverse {
         let (damping, min_eigenvalue) = if m == 0 {
             (0.0, f64::INFINITY)
         } else {
-            self.factor_gram()
+            self.factor_gram()?
         };
 
         // v = v0 + M^-1 J^T (J M^-1 J^T + lambda^2 I)^-1 (b - J v0), column by column of J.
@@ -201,6 +222,13 @@ impl RedundancySolver for PseudoInverse {
             3 => back_project(j_values, b, v0, w, y, out, r, 3),
             6 => back_project(j_values, b, v0, w, y, out, r, 6),
             m => back_project(j_values, b, v0, w, y, out, r, m),
+        }
+        // Finite data can still overflow (|b| near f64::MAX over a weak J): never hand back
+        // an infinity or a NaN as a command.
+        if !v.iter().chain(self.residual.iter()).all(|x| x.is_finite()) {
+            return Err(SolverError::Overflow {
+                what: "the command v = v0 + M^-1 J^T (J M^-1 J^T)^-1 (b - J v0)",
+            });
         }
         let (bound_violations, worst_bound_violation) =
             bound_violations(problem, v, &mut self.violated);

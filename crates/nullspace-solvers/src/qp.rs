@@ -24,9 +24,16 @@ pub struct QpSettings {
     pub hard: bool,
     /// Answer with the closed form when it already satisfies every bound and row.
     pub fast_path: bool,
-    /// Interior-point iteration limit per solve.
+    /// Interior-point iteration limit per solve: what bounds a solve by default, so that
+    /// results never depend on how busy the machine is.
     pub max_iter: u32,
-    /// Wall-time limit per solve in seconds.
+    /// Wall-time limit per solve in seconds; `inf` (the default) for none.
+    ///
+    /// Opt-in for deployment, where a late command is worse than a fallback one. A finite
+    /// limit makes results depend on timing: a busy machine or a debug build reaches it
+    /// sooner, the solve ends as [`QpFailure::MaxTime`] and the controller sends its
+    /// fallback. Each solve gets the whole limit (Clarabel's own clock is reset before every
+    /// solve; it otherwise keeps counting its post-processing across solves).
     pub time_limit: f64,
     /// Magnitude that stands for an infinite bound (Clarabel needs finite data).
     pub unbounded: f64,
@@ -39,7 +46,7 @@ impl Default for QpSettings {
             hard: false,
             fast_path: true,
             max_iter: 50,
-            time_limit: 0.02,
+            time_limit: f64::INFINITY,
             unbounded: 1e4,
         }
     }
@@ -312,11 +319,18 @@ impl RedundancySolver for ClarabelQp {
         v: &mut DVector<f64>,
     ) -> Result<SolveReport, SolverError> {
         ClarabelQp::validate_settings(&self.settings)?;
-        // The closed form validates the problem and is the fast path's candidate.
-        let closed = self.closed_form.solve(problem, v)?;
-        let satisfied = closed.bound_violations == 0 && closed.row_violations == 0;
-        if self.settings.fast_path && satisfied && closed.status == SolveStatus::Solved {
-            return Ok(closed);
+        // The closed form validates the problem and is the fast path's candidate; when its
+        // answer overflows, Clarabel (which scales the problem) still gets to try.
+        let closed = match self.closed_form.solve(problem, v) {
+            Ok(closed) => Some(closed),
+            Err(SolverError::Overflow { .. }) => None,
+            Err(invalid) => return Err(invalid),
+        };
+        if let Some(closed) = closed {
+            let satisfied = closed.bound_violations == 0 && closed.row_violations == 0;
+            if self.settings.fast_path && satisfied && closed.status == SolveStatus::Solved {
+                return Ok(closed);
+            }
         }
         let (m, n) = problem.jacobian.shape();
         let shape = Shape {
@@ -334,6 +348,7 @@ impl RedundancySolver for ClarabelQp {
             }
         }
         let (_, solver) = self.solver.as_mut().expect("built above");
+        restart_clock(solver);
         solver.solve();
         let solution = &solver.solution;
         let status = match solution.status {
@@ -384,7 +399,7 @@ impl RedundancySolver for ClarabelQp {
             iterations,
             closed_form: false,
             damping: 0.0,
-            min_eigenvalue: closed.min_eigenvalue,
+            min_eigenvalue: closed.map_or(f64::NAN, |c| c.min_eigenvalue),
             residual_norm,
             slack_norm,
             bound_violations: bound_count,
@@ -392,6 +407,21 @@ impl RedundancySolver for ClarabelQp {
             row_violations: row_count,
             worst_row_violation: worst_row,
         })
+    }
+}
+
+/// Restarts Clarabel's clock before a solve of a reused solver.
+///
+/// Clarabel 0.11 resets only its "solve" timer between solves: the "post-process" timer (and
+/// the one-off "setup") keep accumulating, and `time_limit` is compared with their sum. A
+/// solver reused for every control step therefore drifts by about 75 ns per solve until every
+/// solve ends as `MaxTime` with no iteration (after some 150k-270k solves at a 20 ms limit).
+/// Resetting both here makes the limit what it says, per solve; it allocates nothing once
+/// both timers exist.
+fn restart_clock(solver: &mut DefaultSolver<f64>) {
+    if let Some(timers) = solver.timers.as_mut() {
+        timers.reset_timer("setup");
+        timers.reset_timer("post-process");
     }
 }
 

@@ -25,7 +25,7 @@ pub struct SolveReport {
     /// Damping `lambda^2` added to `J M^-1 J^T` (0 away from singularities).
     pub damping: f64,
     /// Smallest eigenvalue of `J M^-1 J^T` when it was computed (near singularities), else a
-    /// certified lower bound of it.
+    /// certified lower bound of it; NaN when the closed form could not compute it (overflow).
     pub min_eigenvalue: f64,
     /// Norm of the task residual `J v - b`.
     pub residual_norm: f64,

@@ -10,7 +10,7 @@ use crate::{CliError, overrides};
 use nullspace_control::{Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_solvers::{
-    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
+    ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
 mod objectives;
@@ -206,7 +206,15 @@ impl Scenario {
             for (name, &w) in &spec.input_weights {
                 let field = format!("input_weights.{name}");
                 let i = input_index(path, &field, model.as_ref(), name)?;
-                positive_finite(path, &field, w)?;
+                if !(w.is_finite() && w >= MIN_WEIGHT) {
+                    return Err(CliError::field(
+                        path,
+                        field,
+                        format!(
+                            "is {w}; an input weight must be finite and at least {MIN_WEIGHT:e} (so that 1/w is finite)"
+                        ),
+                    ));
+                }
                 weights[i] = w;
             }
             controller
