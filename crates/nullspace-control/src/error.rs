@@ -40,11 +40,11 @@ pub enum ControlError {
         /// Gains given.
         found: usize,
     },
-    /// A trajectory expression could not be parsed or evaluated.
-    #[error("trajectory {axis}: {message}")]
+    /// An expression (a trajectory axis, a constant) could not be parsed or evaluated.
+    #[error("{field}: {message}")]
     Expression {
-        /// The axis (`x`, `roll`, ...) or field.
-        axis: String,
+        /// What the expression is for (`trajectory x`, `initial.q (q2)`).
+        field: String,
         /// What went wrong.
         message: String,
     },

@@ -51,11 +51,8 @@ impl ExpressionTrajectory {
 }
 
 fn parse_axes(axes: [&str; 3], names: &[&str]) -> Result<[TimeExpression; 3], ControlError> {
-    Ok([
-        TimeExpression::parse(axes[0], names[0])?,
-        TimeExpression::parse(axes[1], names[1])?,
-        TimeExpression::parse(axes[2], names[2])?,
-    ])
+    let parse = |i: usize| TimeExpression::parse(axes[i], &format!("trajectory {}", names[i]));
+    Ok([parse(0)?, parse(1)?, parse(2)?])
 }
 
 fn eval_axes(

@@ -8,39 +8,47 @@ use nullspace_kinematics::{JointKind, KinematicModel, Robot, load_robot};
 use serde_json::json;
 
 use crate::CliError;
-use crate::scenario::{Scalar, scalar};
+use crate::scenario::constant;
 
 /// Loads a robot from a manifest or a bare URDF.
 pub fn robot(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Robot, CliError> {
     Ok(load_robot(path, base, tip)?)
 }
 
-/// Parses `--q "c1,c2,..."` (numbers or constant expressions); zeros when absent.
+/// Parses `--q "c1,c2,..."` (numbers, `1e-05` included, or constant expressions such as
+/// `2*pi/3`); zeros when absent. An empty slot (`0,,1`) is an error, not a dropped value.
 pub fn parse_configuration(robot: &Robot, q: Option<&str>) -> Result<Vec<f64>, CliError> {
     let Some(text) = q else {
         return Ok(vec![0.0; robot.nq()]);
     };
-    let values: Vec<&str> = text
-        .split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .collect();
+    let option = |message: String| CliError::Option {
+        option: "--q",
+        message,
+    };
+    let values: Vec<&str> = text.split(',').map(str::trim).collect();
     if values.len() != robot.nq() {
-        return Err(CliError::Option {
-            option: "--q",
-            message: format!(
-                "has {} values but robot `{}` has {} coordinates ({})",
-                values.len(),
-                robot.name(),
-                robot.nq(),
-                robot.coordinate_names().join(", ")
-            ),
-        });
+        return Err(option(format!(
+            "has {} values but robot `{}` has {} coordinates ({})",
+            values.len(),
+            robot.name(),
+            robot.nq(),
+            robot.coordinate_names().join(", ")
+        )));
     }
     values
         .iter()
         .zip(robot.coordinate_names())
-        .map(|(v, name)| scalar(Path::new("--q"), name, &Scalar::Expression(v.to_string())))
+        .enumerate()
+        .map(|(i, (value, name))| {
+            if value.is_empty() {
+                return Err(option(format!(
+                    "value {} (coordinate `{name}`) is empty",
+                    i + 1
+                )));
+            }
+            constant(value, name)
+                .map_err(|message| option(format!("coordinate `{name}`: {message}")))
+        })
         .collect()
 }
 

@@ -19,7 +19,7 @@ mod trajectory;
 mod values;
 
 pub use spec::*;
-pub use values::scalar;
+pub use values::{constant, scalar};
 use values::{initial_state, input_index, positive_finite};
 
 /// A scenario read, overridden and validated, with its robot loaded.

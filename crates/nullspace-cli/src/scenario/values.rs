@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use nullspace_control::evaluate_constant;
+use nullspace_control::{ControlError, evaluate_constant};
 use nullspace_kinematics::KinematicModel;
 
 use super::{Scalar, ScenarioFile};
@@ -64,10 +64,19 @@ pub fn scalar(path: &Path, field: &str, value: &Scalar) -> Result<f64, CliError>
     let x = match value {
         Scalar::Number(x) => *x,
         Scalar::Expression(e) => {
-            evaluate_constant(e, field).map_err(|err| CliError::field(path, field, err))?
+            constant(e, field).map_err(|message| CliError::field(path, field, message))?
         }
     };
     finite(path, field, x)
+}
+
+/// A constant expression's value, or what is wrong with it (without the field, which the
+/// caller names in its own way).
+pub fn constant(text: &str, field: &str) -> Result<f64, String> {
+    evaluate_constant(text, field).map_err(|err| match err {
+        ControlError::Expression { message, .. } => message,
+        other => other.to_string(),
+    })
 }
 
 pub(super) fn scalars(
