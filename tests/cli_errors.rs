@@ -434,3 +434,63 @@ fn bad_solver_settings_and_compare_failures_leave_nothing() {
         "compare left output behind after a failed run"
     );
 }
+
+#[test]
+fn step_counts_are_checked_before_anything_is_allocated() {
+    let case = Case::new();
+    for set in ["duration=1e9", "period=1e-9", "period=1e-300"] {
+        assert_mentions(
+            &case.fails(&["run", "experiment1.toml", "--set", set]),
+            &["field `duration`", "control steps", "max_steps"],
+        );
+    }
+    // A scenario may raise the limit; 0 forbids every run.
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "max_steps=10"]),
+        &["300 control steps", "maximum of 10"],
+    );
+}
+
+#[test]
+fn weights_whose_inverse_overflows_name_their_field() {
+    let case = Case::new();
+    assert_mentions(
+        &case.fails(&["run", "experiment1.toml", "--set", "input_weights.u=1e-320"]),
+        &["field `input_weights.u`", "1/w"],
+    );
+}
+
+#[test]
+fn configurations_in_scientific_notation_and_empty_slots() {
+    let case = Case::new();
+    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+        .args(["inspect", "robot.toml", "--json", "--q"])
+        .arg("0,0,1.2246467991473532e-16,-7.68e-05,2.5E-1,1e-5")
+        .current_dir(case.dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(json["q"][3], -7.68e-5);
+    assert_eq!(json["q"][4], 0.25);
+    for (q, needles) in [
+        ("0,0,,0,0,0", &["--q", "coordinate `psi`", "empty"][..]),
+        ("0,0,0,0,0,e-5", &["--q", "coordinate `q3`", "1e-5"][..]),
+        (
+            "0,0,0,0,foo(1),0",
+            &["coordinate `q2`", "unknown function `foo`"][..],
+        ),
+        (
+            "0,0,0,0,0,x1",
+            &["coordinate `q3`", "unknown name `x1`"][..],
+        ),
+    ] {
+        let stderr = case.fails(&["inspect", "robot.toml", "--q", q]);
+        assert_mentions(&stderr, needles);
+        assert!(!stderr.contains("trajectory"), "{stderr}");
+    }
+}

@@ -16,6 +16,14 @@ pub enum CliError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// An output folder cannot be written or replaced.
+    #[error("output folder {}: {message}", path.display())]
+    Output {
+        /// The folder.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// The scenario is not valid TOML.
     #[error("{}: invalid TOML: {message}", path.display())]
     Toml {

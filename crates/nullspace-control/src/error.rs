@@ -22,6 +22,21 @@ pub enum ControlError {
     /// A duration is negative, NaN or infinite.
     #[error("duration is {0}; it must be a finite, non-negative number of seconds")]
     InvalidDuration(f64),
+    /// A run would take more control steps than allowed (each is logged in memory).
+    #[error(
+        "duration {} s at period T0 = {} s is {} control steps, more than the maximum of {max_steps}; shorten the run, lengthen the period, or raise `max_steps`",
+        Readable(*.duration), Readable(*.period), Readable(*.steps)
+    )]
+    TooManySteps {
+        /// Duration asked for (s).
+        duration: f64,
+        /// Control period (s).
+        period: f64,
+        /// `duration / period`, rounded.
+        steps: f64,
+        /// The maximum in force.
+        max_steps: usize,
+    },
     /// A tracking gain is outside (0, 1).
     #[error("task gain {index} is {value}; every gain w_i must satisfy 0 < w_i < 1")]
     InvalidGain {
@@ -84,4 +99,19 @@ pub enum ControlError {
     /// A pose task was given a trajectory without orientation.
     #[error("a pose task needs a trajectory with orientation (roll, pitch, yaw)")]
     MissingOrientation,
+}
+
+/// A number as a person reads it: plain in the usual range, with an exponent outside it
+/// (`1e-300`, not three hundred zeros).
+pub(crate) struct Readable(pub(crate) f64);
+
+impl std::fmt::Display for Readable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
 }

@@ -30,6 +30,6 @@ pub use metrics::{
     Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation, Timing,
 };
 pub use plant::{Actuator, Plant, PlantKind};
-pub use simulation::{CLEARANCE_HORIZON, Simulation};
+pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
 pub use task::{Task, TaskKind};
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};

@@ -30,8 +30,42 @@ pub struct Simulation {
 /// How far the clearance monitor looks (m); farther obstacles read as this distance.
 pub const CLEARANCE_HORIZON: f64 = 100.0;
 
+/// The most control steps a simulation runs unless told otherwise: 1,000,000 (about 17 min
+/// of simulated time at 1 kHz). Every step is logged in memory (a few hundred bytes per step
+/// for a small robot), so the count is checked before anything is allocated.
+pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
+
+/// The number of control periods in `duration` seconds at period `period`, checked against
+/// `max_steps` before anything is allocated for them.
+///
+/// ```
+/// use nullspace_control::step_count;
+/// assert_eq!(step_count(30.0, 0.1, 1_000).unwrap(), 300);
+/// assert!(step_count(1e9, 0.1, 1_000_000).is_err());
+/// assert!(step_count(30.0, 1e-300, usize::MAX).is_err());
+/// ```
+pub fn step_count(duration: f64, period: f64, max_steps: usize) -> Result<usize, ControlError> {
+    if !(duration >= 0.0 && duration.is_finite()) {
+        return Err(ControlError::InvalidDuration(duration));
+    }
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(ControlError::InvalidPeriod(period));
+    }
+    let steps = (duration / period).round();
+    // Compared as floats: a count past usize::MAX (period 1e-300) must not saturate into range.
+    if steps > max_steps as f64 || !steps.is_finite() {
+        return Err(ControlError::TooManySteps {
+            duration,
+            period,
+            steps,
+            max_steps,
+        });
+    }
+    Ok(steps as usize)
+}
+
 impl Simulation {
-    /// A simulation of `duration` seconds.
+    /// A simulation of `duration` seconds, of at most [`DEFAULT_MAX_STEPS`] control periods.
     pub fn new(
         controller: TrackingController,
         trajectory: Box<dyn Trajectory>,
@@ -40,14 +74,32 @@ impl Simulation {
         q0: &[f64],
         duration: f64,
     ) -> Result<Self, ControlError> {
-        if !(duration >= 0.0 && duration.is_finite()) {
-            return Err(ControlError::InvalidDuration(duration));
-        }
+        Simulation::with_max_steps(
+            controller,
+            trajectory,
+            plant,
+            actuator,
+            q0,
+            duration,
+            DEFAULT_MAX_STEPS,
+        )
+    }
+
+    /// A simulation of `duration` seconds that may run up to `max_steps` control periods.
+    pub fn with_max_steps(
+        controller: TrackingController,
+        trajectory: Box<dyn Trajectory>,
+        plant: PlantKind,
+        actuator: Actuator,
+        q0: &[f64],
+        duration: f64,
+        max_steps: usize,
+    ) -> Result<Self, ControlError> {
+        let steps = step_count(duration, controller.period(), max_steps)?;
         if controller.task().kind() == crate::TaskKind::Pose && !trajectory.has_orientation() {
             return Err(ControlError::MissingOrientation);
         }
         let plant = Plant::new(plant, controller.model().as_ref(), q0, actuator)?;
-        let steps = (duration / controller.period()).round() as usize;
         Ok(Simulation {
             controller,
             trajectory,

@@ -45,7 +45,7 @@ fn a_reused_qp_solves_a_million_times_without_max_time_or_fallback() {
         )
     };
     let mut q = EXPERIMENT1_Q0;
-    let mut failures = 0;
+    let mut failures = Vec::new();
     for k in 0..SOLVES {
         // Start-up state of experiment 1, where the closed form breaks two velocity limits,
         // with targets that change every step so that every solve is a new problem.
@@ -55,13 +55,14 @@ fn a_reused_qp_solves_a_million_times_without_max_time_or_fallback() {
             .step(&q, None, &target(t), &target(t + 0.1))
             .unwrap();
         if let Some(status) = outcome.failure {
-            failures += 1;
-            assert!(
-                failures < 10,
-                "solve {k}: the QP failed ({status}); {failures} failures so far"
-            );
+            failures.push((k, status, outcome.report.iterations));
         }
         assert!(!outcome.report.closed_form, "solve {k} took the fast path");
     }
-    assert_eq!(failures, 0, "fallback steps over {SOLVES} solves");
+    assert!(
+        failures.is_empty(),
+        "{} of {SOLVES} solves fell back; the first: {:?}",
+        failures.len(),
+        &failures[..failures.len().min(5)]
+    );
 }

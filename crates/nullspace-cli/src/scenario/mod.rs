@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::{CliError, overrides};
-use nullspace_control::{Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController};
+use nullspace_control::{
+    Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController, step_count,
+};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_solvers::{
     ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
@@ -107,6 +109,14 @@ impl Scenario {
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scenario".into())
         });
+        check_folder_name(&name).map_err(|message| {
+            let field = if spec.name.is_some() {
+                "name"
+            } else {
+                "(file name)"
+            };
+            CliError::field(path, field, format!("`{name}` {message}"))
+        })?;
         positive_finite(path, "period", spec.period)?;
         if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
             return Err(CliError::field(
@@ -118,6 +128,8 @@ impl Scenario {
                 ),
             ));
         }
+        step_count(spec.duration, spec.period, spec.max_steps)
+            .map_err(|e| CliError::field(path, "duration", e))?;
         let plant =
             PlantKind::from_name(&spec.plant).map_err(|e| CliError::field(path, "plant", e))?;
         let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
@@ -227,13 +239,14 @@ impl Scenario {
             saturate: spec.actuator.saturate,
             time_constant: spec.actuator.time_constant,
         };
-        let mut simulation = Simulation::new(
+        let mut simulation = Simulation::with_max_steps(
             controller,
             trajectory,
             self.plant,
             actuator,
             &self.q0,
             spec.duration,
+            spec.max_steps,
         )
         .map_err(|source| CliError::control(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
@@ -285,5 +298,20 @@ impl Scenario {
             epsilon: settings.epsilon,
             lambda_max: settings.lambda_max,
         })
+    }
+}
+
+/// Whether `name` can be an output folder's name under `out/`: one plain path component.
+fn check_folder_name(name: &str) -> Result<(), &'static str> {
+    if name.trim().is_empty() {
+        Err("is empty; a scenario name becomes its output folder")
+    } else if name.contains(['/', '\\', '\0']) {
+        Err("contains a path separator; a scenario name becomes one output folder")
+    } else if name.starts_with('.') {
+        Err("starts with `.` (`..` would leave the output folder, `.x` would hide it)")
+    } else if name.chars().any(char::is_control) {
+        Err("contains a control character")
+    } else {
+        Ok(())
     }
 }

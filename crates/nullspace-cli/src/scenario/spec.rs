@@ -35,6 +35,10 @@ pub struct ScenarioFile {
     pub duration: f64,
     /// Control period `T0` in seconds.
     pub period: f64,
+    /// Most control steps `duration / period` may come to (default
+    /// [`DEFAULT_MAX_STEPS`](nullspace_control::DEFAULT_MAX_STEPS)); every step is logged in memory.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
     /// `design`, `euler` or `exact`.
     #[serde(default = "default_plant")]
     pub plant: String,
@@ -69,6 +73,10 @@ pub struct ScenarioFile {
     /// Settings of the QP solver.
     #[serde(default)]
     pub qp: QpSpec,
+}
+
+fn default_max_steps() -> usize {
+    nullspace_control::DEFAULT_MAX_STEPS
 }
 
 fn default_plant() -> String {
