@@ -133,7 +133,6 @@ fn a_folder_that_is_not_an_output_is_refused_and_left_alone() {
 
 #[test]
 fn scenario_names_that_are_not_one_folder_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
     for name in ["../escape", "a/b", "..", ".hidden", "", "back\\\\slash"] {
         let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
             .args(["run", "--no-plots", "--set", &format!("name=\"{name}\"")])
