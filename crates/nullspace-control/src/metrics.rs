@@ -14,14 +14,19 @@ pub const LIMIT_TOLERANCE: f64 = 1e-9;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ErrorStats {
     /// Largest value over the run.
+    #[serde(serialize_with = "real")]
     pub max: f64,
     /// Root mean square over the run.
+    #[serde(serialize_with = "real")]
     pub rms: f64,
     /// Value at the last step.
+    #[serde(serialize_with = "real")]
     pub r#final: f64,
     /// Largest value from `settle_time` on (`null` when the run ends before it).
+    #[serde(serialize_with = "real_or_null")]
     pub max_after_settling: Option<f64>,
     /// Time (s) by which the designed error decay `w^k` has fallen to 1e-3 (`k = ln 1e-3 / ln w_max`).
+    #[serde(serialize_with = "real")]
     pub settle_time: f64,
 }
 
@@ -31,10 +36,12 @@ pub struct LimitStats {
     /// Samples of a coordinate outside its position limits.
     pub position_violations: usize,
     /// Largest excursion beyond a position limit.
+    #[serde(serialize_with = "real")]
     pub max_position_violation: f64,
     /// Samples of an input beyond its velocity limit.
     pub velocity_violations: usize,
     /// Largest excess over a velocity limit.
+    #[serde(serialize_with = "real")]
     pub max_velocity_violation: f64,
     /// Position violations per coordinate (only those with any).
     pub position_violations_by_coordinate: BTreeMap<String, usize>,
@@ -46,8 +53,10 @@ pub struct LimitStats {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MinMean {
     /// Minimum.
+    #[serde(serialize_with = "real")]
     pub min: f64,
     /// Mean.
+    #[serde(serialize_with = "real")]
     pub mean: f64,
 }
 
@@ -55,10 +64,13 @@ pub struct MinMean {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Timing {
     /// Median.
+    #[serde(serialize_with = "real")]
     pub median: f64,
     /// 99th percentile (nearest rank).
+    #[serde(serialize_with = "real")]
     pub p99: f64,
     /// Maximum.
+    #[serde(serialize_with = "real")]
     pub max: f64,
 }
 
@@ -66,6 +78,7 @@ pub struct Timing {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Clearance {
     /// Smallest signed distance, metres.
+    #[serde(serialize_with = "real_or_null")]
     pub min: Option<f64>,
 }
 
@@ -86,6 +99,7 @@ pub struct Metrics {
     /// Control step wall time in microseconds.
     pub solve_time_us: Timing,
     /// Fraction of steps answered by the closed form.
+    #[serde(serialize_with = "real")]
     pub closed_form_share: f64,
     /// Steps on which the solver damped a near-singular task.
     pub damped_steps: usize,
@@ -100,6 +114,9 @@ pub struct Metrics {
     pub fallback_steps: usize,
     /// How much the QP relaxed the task because the bounds made it impossible.
     pub task_relaxation: Relaxation,
+    /// Whether any coordinate ever left its initial value (a run whose every command was
+    /// zero, or whose every step fell back to a stop, did not move).
+    pub robot_moved: bool,
 }
 
 /// Task relaxation through the QP slack.
@@ -108,6 +125,7 @@ pub struct Relaxation {
     /// Steps with a slack norm above 1e-6 (task velocity not met).
     pub steps: usize,
     /// Largest slack norm (task-velocity units, m/s for position rows).
+    #[serde(serialize_with = "real")]
     pub max_slack: f64,
 }
 
@@ -146,7 +164,30 @@ impl Metrics {
                 steps: log.slack.iter().filter(|&&s| s > 1e-6).count(),
                 max_slack: log.slack.iter().copied().fold(0.0, f64::max),
             },
+            robot_moved: (1..rows).any(|k| log.q_row(k) != log.q_row(0)),
         }
+    }
+}
+
+/// A metric as JSON: finite numbers as numbers, and the non-finite ones as the strings
+/// `"inf"`, `"-inf"` and `"NaN"`, exactly as the printed summary shows them (JSON has no
+/// infinity, and serde_json would silently write `null`).
+pub fn real<S: serde::Serializer>(x: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        serializer.serialize_f64(*x)
+    } else {
+        serializer.serialize_str(&x.to_string())
+    }
+}
+
+/// [`real`] for a metric that may be absent (`null`).
+pub fn real_or_null<S: serde::Serializer>(
+    x: &Option<f64>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    match x {
+        Some(x) => real(x, serializer),
+        None => serializer.serialize_none(),
     }
 }
 
