@@ -132,5 +132,6 @@ fn no_plots_writes_only_the_data() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["summary.json", "trajectory.csv"]);
+    // The marker tells a later run that it may replace this folder (src/output.rs).
+    assert_eq!(names, [".nullspace-output", "summary.json", "trajectory.csv"]);
 }
