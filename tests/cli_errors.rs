@@ -494,3 +494,88 @@ fn configurations_in_scientific_notation_and_empty_slots() {
         assert!(!stderr.contains("trajectory"), "{stderr}");
     }
 }
+
+impl Case {
+    /// Runs `nullspace ARGS` in the case's folder, expects success, returns stdout.
+    fn succeeds(&self, args: &[&str]) -> String {
+        let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+            .args(args)
+            .current_dir(self.dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "nullspace {args:?} failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        String::from_utf8_lossy(&output.stdout).into_owned()
+    }
+}
+
+#[test]
+fn a_tool_1e160_m_away_ends_in_bounded_time_and_the_summary_says_it_never_moved() {
+    // J J^T overflows: the solver used to loop forever; now every step falls back to a stop.
+    let case = Case::new();
+    case.edit(
+        "akasha.urdf",
+        "<child link=\"tool\"/>\n    <origin xyz=\"0.2 0 0\"",
+        "<child link=\"tool\"/>\n    <origin xyz=\"1e160 0 0\"",
+    );
+    for solver in ["pseudo-inverse", "qp"] {
+        let out = case.succeeds(&[
+            "run",
+            "experiment1.toml",
+            "--no-plots",
+            "--out",
+            "o",
+            "--solver",
+            solver,
+        ]);
+        assert_mentions(
+            &out,
+            &["FALLBACK", "301 of 301 steps", "MOTION", "never moved"],
+        );
+        let summary: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(case.path("o/summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["robot_moved"], false);
+        // Infinite metrics read as printed (`inf`), not as JSON null.
+        assert_eq!(summary["tracking_error"]["max"], "inf");
+        assert!(out.contains("max inf m"), "{out}");
+    }
+}
+
+#[test]
+fn fallback_steps_are_printed() {
+    // The one CLI test that relies on a wall-clock limit: one that has always run out.
+    let case = Case::new();
+    let out = case.succeeds(&[
+        "run",
+        "experiment1.toml",
+        "--no-plots",
+        "--out",
+        "o",
+        "--solver",
+        "qp",
+        "--set",
+        "qp.fast_path=false",
+        "--set",
+        "qp.time_limit=1e-300",
+        "--set",
+        "duration=2",
+    ]);
+    assert_mentions(&out, &["FALLBACK", "the solver failed on 21 of 21 steps"]);
+    let out = case.succeeds(&[
+        "run",
+        "experiment1.toml",
+        "--no-plots",
+        "--out",
+        "o",
+        "--set",
+        "duration=2",
+    ]);
+    assert!(
+        !out.contains("FALLBACK") && !out.contains("MOTION"),
+        "{out}"
+    );
+}

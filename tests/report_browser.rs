@@ -133,5 +133,8 @@ fn no_plots_writes_only_the_data() {
         .collect();
     names.sort();
     // The marker tells a later run that it may replace this folder (src/output.rs).
-    assert_eq!(names, [".nullspace-output", "summary.json", "trajectory.csv"]);
+    assert_eq!(
+        names,
+        [".nullspace-output", "summary.json", "trajectory.csv"]
+    );
 }
