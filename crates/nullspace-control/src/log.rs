@@ -150,7 +150,8 @@ impl SimulationLog {
 
     /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
     /// for pose tasks), `manipulability`, `clearance` (with obstacles), `solve_us`, `slack`, `closed_form` and `fallback` (0/1);
-    /// values in Rust's shortest round-trip form.
+    /// values in Rust's shortest round-trip form (with an exponent outside 1e-7..1e16, so
+    /// that an extreme value is a short field, not hundreds of digits).
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
         header.extend(self.coordinate_names.iter().map(|n| format!("q.{n}")));
@@ -179,7 +180,7 @@ impl SimulationLog {
                 if !line.is_empty() {
                     line.push(',');
                 }
-                let _ = write!(line, "{x}");
+                let _ = write_number(&mut line, x);
             };
             put(self.time[k]);
             self.q_row(k).iter().for_each(|&x| put(x));
@@ -203,5 +204,49 @@ impl SimulationLog {
             writeln!(out, "{line}")?;
         }
         Ok(())
+    }
+}
+
+/// Writes `x` in the shortest form that reads back to the same `f64`: plain decimals in the
+/// usual range (as before), `1e160` and `1.5e-9` outside it, where plain decimals would spell
+/// out every zero.
+fn write_number(out: &mut String, x: f64) -> std::fmt::Result {
+    use std::fmt::Write as _;
+    if x == 0.0 || !x.is_finite() || (1e-7..1e16).contains(&x.abs()) {
+        write!(out, "{x}")
+    } else {
+        write!(out, "{x:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::write_number;
+
+    #[test]
+    fn numbers_read_back_exactly_and_stay_short() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            2.5e-7,
+            1e-300,
+            -1e160,
+            1.2246467991473532e-16,
+            12345.678,
+            9.99e15,
+            1e16,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+        ] {
+            let mut text = String::new();
+            write_number(&mut text, x).unwrap();
+            assert_eq!(text.parse::<f64>().unwrap(), x, "{text}");
+            assert!(text.len() <= 24, "{text}");
+        }
+        let mut text = String::new();
+        write_number(&mut text, 0.5).unwrap();
+        assert_eq!(text, "0.5");
     }
 }
