@@ -444,7 +444,7 @@ fn step_counts_are_checked_before_anything_is_allocated() {
             &["field `duration`", "control steps", "max_steps"],
         );
     }
-    // A scenario may raise the limit; 0 forbids every run.
+    // The limit is the scenario's to set, lower as well as higher.
     assert_mentions(
         &case.fails(&["run", "experiment1.toml", "--set", "max_steps=10"]),
         &["300 control steps", "maximum of 10"],
@@ -463,18 +463,14 @@ fn weights_whose_inverse_overflows_name_their_field() {
 #[test]
 fn configurations_in_scientific_notation_and_empty_slots() {
     let case = Case::new();
-    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
-        .args(["inspect", "robot.toml", "--json", "--q"])
-        .arg("0,0,1.2246467991473532e-16,-7.68e-05,2.5E-1,1e-5")
-        .current_dir(case.dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let stdout = case.succeeds(&[
+        "inspect",
+        "robot.toml",
+        "--json",
+        "--q",
+        "0,0,1.2246467991473532e-16,-7.68e-05,2.5E-1,1e-5",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(json["q"][3], -7.68e-5);
     assert_eq!(json["q"][4], 0.25);
     for (q, needles) in [
