@@ -84,4 +84,24 @@ pub enum ControlError {
     /// A pose task was given a trajectory without orientation.
     #[error("a pose task needs a trajectory with orientation (roll, pitch, yaw)")]
     MissingOrientation,
+    /// A vector handed to the plant or the fault injector has the wrong length.
+    #[error(
+        "{what} has {found} entries; expected {expected} (one per input or coordinate of the robot)"
+    )]
+    WrongLength {
+        /// Which vector.
+        what: &'static str,
+        /// The length the robot needs.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A `[faults]` setting is out of range or does not fit the robot.
+    #[error("faults.{field} {message}")]
+    InvalidFault {
+        /// The field as a scenario writes it under `[faults]` (`drop_rate`, `q_noise.psi`).
+        field: String,
+        /// What is wrong, starting with the value (`is 1.5; it must lie in [0, 1)`).
+        message: String,
+    },
 }

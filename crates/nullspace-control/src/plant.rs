@@ -58,12 +58,18 @@ pub struct Actuator {
 }
 
 /// A simulated robot: its coordinates and, for the design plant, its modelled output.
+///
+/// A command goes through the actuator model (the drives' velocity), then the traction (the
+/// fraction of each drive's velocity that becomes motion; below 1 when wheels slip), and the
+/// result, [`applied`](Self::applied), is what the plant integrates.
 #[derive(Debug, Clone)]
 pub struct Plant {
     kind: PlantKind,
     actuator: Actuator,
     q: DVector<f64>,
     next: DVector<f64>,
+    drive: DVector<f64>,
+    traction: DVector<f64>,
     applied: DVector<f64>,
     output: Isometry3<f64>,
 }
@@ -93,6 +99,8 @@ impl Plant {
             actuator,
             q: DVector::from_column_slice(q0),
             next: DVector::zeros(q0.len()),
+            drive: DVector::zeros(model.nv()),
+            traction: DVector::from_element(model.nv(), 1.0),
             applied: DVector::zeros(model.nv()),
             output: *data.tool(),
         })
@@ -114,13 +122,38 @@ impl Plant {
         (self.kind == PlantKind::Design).then_some(&self.output)
     }
 
-    /// The velocity the actuators delivered during the last period.
+    /// The velocity that moved the robot during the last period: the actuator model's output
+    /// times the traction (zero before the first period).
     pub fn applied(&self) -> &DVector<f64> {
         &self.applied
     }
 
+    /// Sets the fraction of each input's drive velocity that reaches the motion (default 1;
+    /// wheel slip of a fraction `s` of `u` is a traction `1 - s` on `u`).
+    pub fn set_traction(&mut self, traction: &[f64]) -> Result<(), ControlError> {
+        if traction.len() != self.traction.len() {
+            return Err(ControlError::WrongLength {
+                what: "traction",
+                expected: self.traction.len(),
+                found: traction.len(),
+            });
+        }
+        if let Some(&t) = traction.iter().find(|t| !(0.0..=1.0).contains(*t)) {
+            return Err(ControlError::InvalidParameter {
+                field: "traction",
+                value: t,
+                expected: "each fraction must lie in [0, 1]",
+            });
+        }
+        self.traction.copy_from_slice(traction);
+        Ok(())
+    }
+
     /// Advances one period `dt` under command `v`; `kinematics` must hold FK and the Jacobian at
     /// the current `q` (the controller computed them this step).
+    ///
+    /// A `v` or `kinematics` of another robot is refused with [`ControlError::WrongLength`],
+    /// and the state is left as it was.
     pub fn advance(
         &mut self,
         model: &dyn KinematicModel,
@@ -128,6 +161,21 @@ impl Plant {
         v: &DVector<f64>,
         dt: f64,
     ) -> Result<(), ControlError> {
+        let nv = self.applied.len();
+        if v.len() != nv {
+            return Err(ControlError::WrongLength {
+                what: "command v",
+                expected: nv,
+                found: v.len(),
+            });
+        }
+        if kinematics.jacobian().ncols() != nv {
+            return Err(ControlError::WrongLength {
+                what: "Jacobian columns of the kinematics",
+                expected: nv,
+                found: kinematics.jacobian().ncols(),
+            });
+        }
         self.actuate(model, v, dt);
         let q = self.q.as_slice();
         let applied = self.applied.as_slice();
@@ -158,9 +206,68 @@ impl Plant {
         for i in 0..v.len() {
             let mut target = v[i];
             if self.actuator.saturate {
-                target = target.clamp(-limits[i], limits[i]);
+                let limit = limits.get(i).copied().unwrap_or(f64::INFINITY);
+                target = target.clamp(-limit, limit);
             }
-            self.applied[i] += alpha * (target - self.applied[i]);
+            self.drive[i] += alpha * (target - self.drive[i]);
+            self.applied[i] = self.traction[i] * self.drive[i];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nullspace_kinematics::AkashaModel;
+
+    #[test]
+    fn a_command_of_the_wrong_length_is_a_typed_error_and_moves_nothing() {
+        let model = AkashaModel::default();
+        let q0 = [0.0, 0.0, 0.0, 0.0, 0.5, -0.5];
+        let mut data = model.new_data();
+        model.compute(&q0, &mut data).unwrap();
+        for kind in [PlantKind::Design, PlantKind::Euler, PlantKind::Exact] {
+            let mut plant = Plant::new(kind, &model, &q0, Actuator::default()).unwrap();
+            for len in [4, 6] {
+                let err = plant
+                    .advance(&model, &data, &DVector::from_element(len, 0.1), 0.1)
+                    .unwrap_err();
+                assert!(
+                    matches!(
+                        err,
+                        ControlError::WrongLength { what: "command v", expected: 5, found } if found == len
+                    ),
+                    "{err}"
+                );
+                assert_eq!(
+                    err.to_string(),
+                    format!(
+                        "command v has {len} entries; expected 5 (one per input or coordinate of the robot)"
+                    )
+                );
+            }
+            assert_eq!(plant.state(), &q0);
+        }
+    }
+
+    #[test]
+    fn traction_scales_the_drives_velocity_after_saturation() {
+        let model = AkashaModel::default();
+        let q0 = [0.0, 0.0, 0.0, 0.0, 0.5, -0.5];
+        let mut data = model.new_data();
+        model.compute(&q0, &mut data).unwrap();
+        let actuator = Actuator {
+            saturate: true,
+            time_constant: None,
+        };
+        let mut plant = Plant::new(PlantKind::Exact, &model, &q0, actuator).unwrap();
+        plant.set_traction(&[0.9, 0.5, 1.0, 1.0, 1.0]).unwrap();
+        assert!(plant.set_traction(&[1.0; 4]).is_err());
+        assert!(plant.set_traction(&[1.5, 1.0, 1.0, 1.0, 1.0]).is_err());
+        let v = DVector::from_column_slice(&[1.0, 0.2, 0.0, 0.0, 0.0]);
+        plant.advance(&model, &data, &v, 0.1).unwrap();
+        // u saturates at 0.6 m/s first, then loses 10 % at the ground.
+        assert!((plant.applied()[0] - 0.54).abs() < 1e-15);
+        assert!((plant.applied()[1] - 0.1).abs() < 1e-15);
     }
 }
