@@ -7,6 +7,8 @@
 //!   [`WaypointTrajectory`].
 //! * [`Plant`] — `design` (the paper's model, eq. 3), `euler`, `exact` (zero-order hold).
 //! * [`Simulation`] — runs them together into a [`SimulationLog`]; [`Metrics`] summarise it.
+//! * [`Faults`] — noise, delay, dropped cycles, period jitter and wheel slip the simulation
+//!   can inject between plant and controller ([`FaultInjector`]).
 
 #![warn(missing_docs)]
 
@@ -14,6 +16,7 @@ mod bounds;
 mod controller;
 mod error;
 mod expression;
+mod faults;
 mod log;
 mod metrics;
 mod plant;
@@ -25,9 +28,11 @@ pub use bounds::{StepBounds, scale_into_bounds};
 pub use controller::{StepOutcome, TrackingController};
 pub use error::ControlError;
 pub use expression::{TimeExpression, evaluate_constant};
-pub use log::{SimulationLog, StepRecord};
+pub use faults::{FaultInjector, Faults};
+pub use log::{ExtraColumns, SimulationLog, StepRecord};
 pub use metrics::{
-    Clearance, ErrorStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation, Timing,
+    Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation,
+    Timing,
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, Simulation};

@@ -5,7 +5,21 @@ use std::io::{self, Write};
 use nalgebra::{DVector, Isometry3};
 use nullspace_kinematics::KinematicModel;
 
-use crate::{StepOutcome, TaskKind};
+use crate::{Faults, StepOutcome, TaskKind};
+
+/// The optional columns of a log, present when an actuator model or faults make them differ
+/// from the standard ones.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ExtraColumns {
+    /// `applied.<input>`: the velocity that moved the robot (actuator model, drops, slip).
+    pub applied: bool,
+    /// `dropped`: 1 when the step's command never reached the drives.
+    pub dropped: bool,
+    /// `qm.<name>`, `hm.x hm.y hm.z`: what the controller measured (noise, delay).
+    pub measured: bool,
+    /// `t_plant`: the plant's own clock, which drifts from `k T0` under period jitter.
+    pub plant_time: bool,
+}
 
 /// Everything recorded at each step of a run, in flat preallocated columns.
 #[derive(Debug, Clone)]
@@ -24,11 +38,12 @@ pub struct SimulationLog {
     pub q: Vec<f64>,
     /// Commands, row-major (`rows x nv`).
     pub v: Vec<f64>,
-    /// Tool position `h(k)` as the controller saw it.
+    /// Tool position `h(k)` of the motion (without measurement faults, also what the
+    /// controller saw).
     pub h: Vec<[f64; 3]>,
     /// Desired position `h_d(k)`.
     pub hd: Vec<[f64; 3]>,
-    /// Task error: position, then orientation (rotation vector of `R_d R^T`).
+    /// Task error of the motion: position, then orientation (rotation vector of `R_d R^T`).
     pub error: Vec<[f64; 6]>,
     /// Manipulability of the task rows.
     pub manipulability: Vec<f64>,
@@ -48,6 +63,21 @@ pub struct SimulationLog {
     pub slack: Vec<f64>,
     /// Whether the solver failed and the command is the safe fallback.
     pub fallback: Vec<bool>,
+    /// Which optional columns below are kept (the others stay empty).
+    pub extra: ExtraColumns,
+    /// The faults injected, if any.
+    pub faults: Option<Faults>,
+    /// Velocity that moved the robot from row `k` to `k + 1`, row-major (`rows x nv`); the last
+    /// row repeats the last period's.
+    pub applied: Vec<f64>,
+    /// Whether row `k`'s command was dropped (never on the last row, which is not sent).
+    pub dropped: Vec<bool>,
+    /// Coordinates the controller measured, row-major (`rows x nq`).
+    pub measured_q: Vec<f64>,
+    /// Tool position the controller measured.
+    pub measured_h: Vec<[f64; 3]>,
+    /// The plant's clock at row `k` (the sum of its integration steps), seconds.
+    pub plant_time: Vec<f64>,
 }
 
 /// The facts of one step besides `q(k)` and `v(k)`, as [`SimulationLog::push`] records them.
@@ -92,6 +122,59 @@ impl SimulationLog {
             solver_row_violations: Vec::with_capacity(rows),
             slack: Vec::with_capacity(rows),
             fallback: Vec::with_capacity(rows),
+            extra: ExtraColumns::default(),
+            faults: None,
+            applied: Vec::new(),
+            dropped: Vec::new(),
+            measured_q: Vec::new(),
+            measured_h: Vec::new(),
+            plant_time: Vec::new(),
+        }
+    }
+
+    /// Keeps the optional columns of `extra` (room for the rows reserved by [`new`](Self::new))
+    /// and records the faults injected.
+    pub fn with_extra(mut self, extra: ExtraColumns, faults: Option<Faults>) -> Self {
+        let rows = self.time.capacity();
+        let (nq, nv) = (self.coordinate_names.len(), self.input_names.len());
+        if extra.applied {
+            self.applied.reserve(rows * nv);
+        }
+        if extra.dropped {
+            self.dropped.reserve(rows);
+        }
+        if extra.measured {
+            self.measured_q.reserve(rows * nq);
+            self.measured_h.reserve(rows);
+        }
+        if extra.plant_time {
+            self.plant_time.reserve(rows);
+        }
+        self.extra = extra;
+        self.faults = faults;
+        self
+    }
+
+    /// Appends the measurement side of the current row (kept columns only): what the
+    /// controller measured and the plant's clock.
+    pub fn push_measured(&mut self, q: &[f64], h: &Isometry3<f64>, plant_time: f64) {
+        if self.extra.measured {
+            self.measured_q.extend_from_slice(q);
+            self.measured_h.push(h.translation.vector.into());
+        }
+        if self.extra.plant_time {
+            self.plant_time.push(plant_time);
+        }
+    }
+
+    /// Appends the command side of the current row (kept columns only): the velocity that
+    /// moved the robot and whether the command was dropped.
+    pub fn push_applied(&mut self, applied: &[f64], dropped: bool) {
+        if self.extra.applied {
+            self.applied.extend_from_slice(applied);
+        }
+        if self.extra.dropped {
+            self.dropped.push(dropped);
         }
     }
 
@@ -136,6 +219,25 @@ impl SimulationLog {
         &self.v[k * n..(k + 1) * n]
     }
 
+    /// Velocity that moved the robot at row `k` (the command when that column is not kept).
+    pub fn applied_row(&self, k: usize) -> &[f64] {
+        if !self.extra.applied {
+            return self.v_row(k);
+        }
+        let n = self.input_names.len();
+        &self.applied[k * n..(k + 1) * n]
+    }
+
+    /// Coordinates the controller measured at row `k` (the true ones when that column is not
+    /// kept).
+    pub fn measured_q_row(&self, k: usize) -> &[f64] {
+        if !self.extra.measured {
+            return self.q_row(k);
+        }
+        let n = self.coordinate_names.len();
+        &self.measured_q[k * n..(k + 1) * n]
+    }
+
     /// Norm of the position error at row `k`.
     pub fn position_error(&self, k: usize) -> f64 {
         let e = &self.error[k];
@@ -149,8 +251,10 @@ impl SimulationLog {
     }
 
     /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
-    /// for pose tasks), `manipulability`, `clearance` (with obstacles), `solve_us`, `slack`, `closed_form` and `fallback` (0/1);
-    /// values in Rust's shortest round-trip form.
+    /// for pose tasks), `manipulability`, `clearance` (with obstacles), `solve_us`, `slack`,
+    /// `closed_form` and `fallback` (0/1), then the kept [`ExtraColumns`] (`applied.*`,
+    /// `dropped`, `qm.*`, `hm.*`, `t_plant`) at the end, so that the standard columns keep
+    /// their places; values in Rust's shortest round-trip form.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
         header.extend(self.coordinate_names.iter().map(|n| format!("q.{n}")));
@@ -169,6 +273,20 @@ impl SimulationLog {
         }
         for column in ["solve_us", "slack", "closed_form", "fallback"] {
             header.push(column.into());
+        }
+        let extra = self.extra;
+        if extra.applied {
+            header.extend(self.input_names.iter().map(|n| format!("applied.{n}")));
+        }
+        if extra.dropped {
+            header.push("dropped".into());
+        }
+        if extra.measured {
+            header.extend(self.coordinate_names.iter().map(|n| format!("qm.{n}")));
+            header.extend(["hm.x", "hm.y", "hm.z"].iter().map(|s| s.to_string()));
+        }
+        if extra.plant_time {
+            header.push("t_plant".into());
         }
         writeln!(out, "{}", header.join(","))?;
         let mut line = String::new();
@@ -200,6 +318,19 @@ impl SimulationLog {
             put(self.slack[k]);
             put(f64::from(u8::from(self.closed_form[k])));
             put(f64::from(u8::from(self.fallback[k])));
+            if extra.applied {
+                self.applied_row(k).iter().for_each(|&x| put(x));
+            }
+            if extra.dropped {
+                put(f64::from(u8::from(self.dropped[k])));
+            }
+            if extra.measured {
+                self.measured_q_row(k).iter().for_each(|&x| put(x));
+                self.measured_h[k].iter().for_each(|&x| put(x));
+            }
+            if extra.plant_time {
+                put(self.plant_time[k]);
+            }
             writeln!(out, "{line}")?;
         }
         Ok(())

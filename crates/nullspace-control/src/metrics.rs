@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use nullspace_kinematics::Limits;
 use serde::Serialize;
 
-use crate::{SimulationLog, TaskKind};
+use crate::{Faults, SimulationLog, TaskKind};
 
 /// Tolerance below which an excursion past a limit is rounding, not a violation.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
@@ -100,6 +100,24 @@ pub struct Metrics {
     pub fallback_steps: usize,
     /// How much the QP relaxed the task because the bounds made it impossible.
     pub task_relaxation: Relaxation,
+    /// The faults injected and what they did (absent without faults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultStats>,
+}
+
+/// The faults of a run: their settings and counts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultStats {
+    /// The settings used.
+    pub settings: Faults,
+    /// Control cycles whose command never reached the drives.
+    pub dropped_cycles: usize,
+    /// Largest distance between the measured and the true tool position (m).
+    pub max_measurement_error: f64,
+    /// The plant's own clock at the end of the run (s); `steps * T0` without jitter.
+    pub plant_duration: f64,
+    /// Largest `|dt - T0|` of the plant's integration steps (s).
+    pub max_period_deviation: f64,
 }
 
 /// Task relaxation through the QP slack.
@@ -146,7 +164,34 @@ impl Metrics {
                 steps: log.slack.iter().filter(|&&s| s > 1e-6).count(),
                 max_slack: log.slack.iter().copied().fold(0.0, f64::max),
             },
+            faults: log
+                .faults
+                .as_ref()
+                .map(|settings| fault_stats(log, settings)),
         }
+    }
+}
+
+fn fault_stats(log: &SimulationLog, settings: &Faults) -> FaultStats {
+    let measurement = log
+        .measured_h
+        .iter()
+        .zip(&log.h)
+        .map(|(m, h)| {
+            ((m[0] - h[0]).powi(2) + (m[1] - h[1]).powi(2) + (m[2] - h[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+    let steps = log.rows().saturating_sub(1);
+    let clock = &log.plant_time;
+    FaultStats {
+        settings: settings.clone(),
+        dropped_cycles: log.dropped.iter().filter(|&&d| d).count(),
+        max_measurement_error: measurement,
+        plant_duration: clock.last().copied().unwrap_or(steps as f64 * log.period),
+        max_period_deviation: clock
+            .windows(2)
+            .map(|w| (w[1] - w[0] - log.period).abs())
+            .fold(0.0, f64::max),
     }
 }
 

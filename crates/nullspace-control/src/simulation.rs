@@ -1,15 +1,17 @@
 //! Closed-loop simulation: controller, trajectory and plant stepped together, logged.
 
+use std::sync::Arc;
 use std::time::Instant;
 
-use std::sync::Arc;
-
+use nalgebra::DMatrix;
+use nullspace_kinematics::KinematicsData;
 use nullspace_objectives::{CollisionScene, Proximity};
 use nullspace_solvers::Manipulability;
 
-use crate::log::StepRecord;
+use crate::log::{ExtraColumns, StepRecord};
 use crate::{
-    Actuator, ControlError, Plant, PlantKind, SimulationLog, TrackingController, Trajectory,
+    Actuator, ControlError, FaultInjector, Faults, Plant, PlantKind, SimulationLog,
+    TrackingController, Trajectory,
 };
 
 /// A closed-loop run: `duration / T0` control periods from `q0`.
@@ -18,13 +20,27 @@ use crate::{
 /// the plant move under it for one period. Row `k` of the log holds the state at step `k` and
 /// the input applied from `k` to `k + 1`; the last row is the final state with the command the
 /// controller would apply next.
+///
+/// With [`inject_faults`](Self::inject_faults) the harness stands between plant and
+/// controller: the controller gets the measured state, the drives get the delivered command,
+/// the plant integrates over a jittered period. The log keeps the motion (what the plant
+/// did) in `q`, `h` and `e`, the command in `v`, and the rest in its extra columns.
 pub struct Simulation {
     controller: TrackingController,
     trajectory: Box<dyn Trajectory>,
     plant: Plant,
+    actuator: Actuator,
     steps: usize,
     manipulability: Manipulability,
     scene: Option<(Arc<CollisionScene>, Vec<Proximity>)>,
+    faults: Option<FaultHarness>,
+}
+
+/// The injector and the buffers for the true state, which the controller no longer computes.
+struct FaultHarness {
+    injector: FaultInjector,
+    truth: KinematicsData,
+    truth_jacobian: DMatrix<f64>,
 }
 
 /// How far the clearance monitor looks (m); farther obstacles read as this distance.
@@ -52,10 +68,26 @@ impl Simulation {
             controller,
             trajectory,
             plant,
+            actuator,
             steps,
             manipulability: Manipulability::default(),
             scene: None,
+            faults: None,
         })
+    }
+
+    /// Injects `faults` into the run (validated against the robot and the period).
+    pub fn inject_faults(&mut self, faults: Faults) -> Result<(), ControlError> {
+        let model = self.controller.model().clone();
+        let injector =
+            FaultInjector::new(faults, model.as_ref(), self.controller.period(), self.steps)?;
+        self.plant.set_traction(injector.traction())?;
+        self.faults = Some(FaultHarness {
+            injector,
+            truth: model.new_data(),
+            truth_jacobian: DMatrix::zeros(self.controller.task().rows(), model.nv()),
+        });
+        Ok(())
     }
 
     /// Logs the clearance between the robot bodies and the obstacles of `scene` at every step.
@@ -74,45 +106,97 @@ impl Simulation {
         &self.controller
     }
 
+    /// The optional log columns this run keeps.
+    fn extra_columns(&self) -> ExtraColumns {
+        let lagged = self.actuator.time_constant.is_some_and(|tau| tau > 0.0);
+        let faults = self.faults.as_ref().map(|h| h.injector.faults());
+        ExtraColumns {
+            applied: self.actuator.saturate
+                || lagged
+                || faults.is_some_and(|f| !f.delivers_exactly()),
+            dropped: faults.is_some_and(Faults::drops_cycles),
+            measured: faults.is_some_and(|f| !f.measures_exactly()),
+            plant_time: faults.is_some_and(|f| f.period_jitter > 0.0),
+        }
+    }
+
     /// Runs to the end; `progress(k, steps)` is called after every step.
     pub fn run(
-        mut self,
+        self,
         mut progress: impl FnMut(usize, usize),
     ) -> Result<SimulationLog, ControlError> {
-        let model = self.controller.model().clone();
-        let period = self.controller.period();
-        let mut log = SimulationLog::new(
-            model.as_ref(),
-            self.controller.task().kind(),
-            period,
-            self.steps + 1,
-        );
-        let mut desired_next = self.trajectory.sample(0.0)?;
-        for k in 0..=self.steps {
+        let steps = self.steps;
+        self.run_inspecting(|k, _| progress(k, steps))
+    }
+
+    /// Runs to the end; `inspect(k, controller)` is called after every step, when the
+    /// controller still holds step `k`'s problem (bounds included) and command.
+    pub fn run_inspecting(
+        self,
+        mut inspect: impl FnMut(usize, &TrackingController),
+    ) -> Result<SimulationLog, ControlError> {
+        let extra = self.extra_columns();
+        let Simulation {
+            mut controller,
+            trajectory,
+            mut plant,
+            steps,
+            mut manipulability,
+            mut scene,
+            mut faults,
+            ..
+        } = self;
+        let model = controller.model().clone();
+        let period = controller.period();
+        let rows = controller.task().rows();
+        let settings = faults.as_ref().map(|h| h.injector.faults().clone());
+        let mut log =
+            SimulationLog::new(model.as_ref(), controller.task().kind(), period, steps + 1)
+                .with_extra(extra, settings);
+        let mut plant_time = 0.0;
+        let mut desired_next = trajectory.sample(0.0)?;
+        for k in 0..=steps {
             let t = k as f64 * period;
             let desired_now = desired_next;
-            desired_next = self.trajectory.sample((k + 1) as f64 * period)?;
-            let measured = self.plant.measured_output().copied();
+            desired_next = trajectory.sample((k + 1) as f64 * period)?;
+            // The design plant's own output is its true h; the others are measured by FK.
+            let output = plant.measured_output().copied();
+            let (seen_q, measured) = match faults.as_mut() {
+                None => (plant.state(), output),
+                Some(h) => {
+                    let measured = h
+                        .injector
+                        .measure(model.as_ref(), plant.state(), output.as_ref())?
+                        .copied();
+                    (h.injector.measured_q(), measured)
+                }
+            };
             let started = Instant::now();
-            let outcome = self.controller.step(
-                self.plant.state(),
-                measured.as_ref(),
-                &desired_now,
-                &desired_next,
-            )?;
+            let mut outcome =
+                controller.step(seen_q, measured.as_ref(), &desired_now, &desired_next)?;
             let elapsed_us = started.elapsed().as_secs_f64() * 1e6;
-            let actual = measured.unwrap_or(*self.controller.kinematics().tool());
+            let seen_h = measured.unwrap_or(*controller.kinematics().tool());
+            log.push_measured(seen_q, &seen_h, plant_time);
+            // The log holds the motion: with faults it is no longer what the controller saw.
+            let (actual, kinematics, jacobian) = match faults.as_mut() {
+                None => (
+                    seen_h,
+                    controller.kinematics(),
+                    &controller.problem().jacobian,
+                ),
+                Some(h) => {
+                    model.compute(plant.state(), &mut h.truth)?;
+                    h.truth_jacobian
+                        .copy_from(&h.truth.jacobian().rows(0, rows));
+                    let actual = output.unwrap_or(*h.truth.tool());
+                    outcome.error = controller.task().error(&desired_now, &actual);
+                    (actual, &h.truth, &h.truth_jacobian)
+                }
+            };
             // A metric of the run, not part of the control step: computed outside its timing.
-            let manipulability = self
-                .manipulability
-                .compute(&self.controller.problem().jacobian);
-            let clearance = self.scene.as_mut().and_then(|(scene, scratch)| {
-                scene.clearance(
-                    self.controller.kinematics(),
-                    self.plant.state(),
-                    CLEARANCE_HORIZON,
-                    scratch,
-                )
+            let manipulability = manipulability.compute(jacobian);
+            let clearance = scene.as_mut().and_then(|(scene, scratch)| {
+                scene.clearance(kinematics, plant.state(), CLEARANCE_HORIZON, scratch)
             });
             let record = StepRecord {
                 clearance,
@@ -123,16 +207,23 @@ impl Simulation {
                 manipulability,
                 solve_us: elapsed_us,
             };
-            log.push(self.plant.state(), self.controller.command(), &record);
-            if k < self.steps {
-                self.plant.advance(
-                    model.as_ref(),
-                    self.controller.kinematics(),
-                    self.controller.command(),
-                    period,
-                )?;
+            log.push(plant.state(), controller.command(), &record);
+            let mut dropped = false;
+            if k < steps {
+                let (command, dt, kinematics) = match faults.as_mut() {
+                    None => (controller.command(), period, controller.kinematics()),
+                    Some(h) => {
+                        let dt = h.injector.integration_step(period);
+                        let command = h.injector.deliver(k, controller.command());
+                        (command, dt, &h.truth)
+                    }
+                };
+                plant.advance(model.as_ref(), kinematics, command, dt)?;
+                plant_time += dt;
+                dropped = faults.as_ref().is_some_and(|h| h.injector.dropped());
             }
-            progress(k, self.steps);
+            log.push_applied(plant.applied().as_slice(), dropped);
+            inspect(k, &controller);
         }
         Ok(log)
     }

@@ -145,3 +145,33 @@ fn qp_step_on_its_fast_path_allocates_nothing() {
     });
     assert_eq!(count, 0);
 }
+
+#[test]
+fn faults_add_no_allocation_per_step() {
+    use nullspace_control::{Faults, PlantKind};
+    let faults = Faults {
+        seed: 1,
+        q_noise: vec![0.001; 6],
+        h_noise: [0.002; 3],
+        delay: 2,
+        drop_rate: 0.2,
+        drop_pattern: None,
+        period_jitter: 0.01,
+        slip: Some([0.1, 0.1]),
+    };
+    let extra = |duration: f64| {
+        let solver = || Box::new(PseudoInverse::default());
+        let clean = support::experiment1(solver(), PlantKind::Exact, duration);
+        let mut faulty = support::experiment1(solver(), PlantKind::Exact, duration);
+        faulty.inject_faults(faults.clone()).unwrap();
+        let clean = allocations_during(|| {
+            clean.run(|_, _| {}).unwrap();
+        });
+        let faulty = allocations_during(|| {
+            faulty.run(|_, _| {}).unwrap();
+        });
+        faulty as isize - clean as isize
+    };
+    // Constant set-up (the log's extra columns, the settings it keeps), nothing per step.
+    assert_eq!(extra(1.0), extra(5.0));
+}

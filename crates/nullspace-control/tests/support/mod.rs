@@ -28,3 +28,31 @@ pub fn experiment1_posture(model: &dyn KinematicModel) -> Posture {
     )
     .unwrap()
 }
+
+/// Experiment 1 on AKASHA with `solver`: position task, `W = 0.9 I`, `T0 = 0.1 s`, the
+/// posture objective, plant `plant`, `duration` seconds.
+pub fn experiment1(
+    solver: Box<dyn nullspace_solvers::RedundancySolver>,
+    plant: nullspace_control::PlantKind,
+    duration: f64,
+) -> nullspace_control::Simulation {
+    use nullspace_control::{
+        Actuator, ExpressionTrajectory, Simulation, Task, TaskKind, TrackingController,
+    };
+    let model: std::sync::Arc<dyn KinematicModel> =
+        std::sync::Arc::new(nullspace_kinematics::AkashaModel::default());
+    let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+    let mut controller = TrackingController::new(model.clone(), task, 0.1, solver).unwrap();
+    let posture = experiment1_posture(model.as_ref());
+    controller.add_objective(1.0, Box::new(posture)).unwrap();
+    let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
+    Simulation::new(
+        controller,
+        Box::new(trajectory),
+        plant,
+        Actuator::default(),
+        &EXPERIMENT1_Q0,
+        duration,
+    )
+    .unwrap()
+}
