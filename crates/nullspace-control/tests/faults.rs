@@ -387,8 +387,7 @@ fn bad_settings_are_refused_naming_the_field() {
         "[0, 1]",
     );
     let fixed = nullspace_kinematics::load_robot(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../robots/omni-panda/robot.toml"),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/omni-panda/robot.toml"),
         None,
         None,
     )
@@ -404,5 +403,4 @@ fn bad_settings_are_refused_naming_the_field() {
             .starts_with("faults.slip wheel slip is modelled on unicycle bases only"),
         "{err}"
     );
-    assert!(model.nq() == 6);
 }

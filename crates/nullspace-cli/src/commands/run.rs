@@ -254,6 +254,12 @@ pub fn human_summary(s: &Summary) -> String {
         m.damped_steps,
         m.bound_violation_steps
     );
+    if let Some(f) = &m.faults {
+        out += &format!(
+            "  faults           seed {}, {} cycles dropped, measured h off by up to {:.4} m, plant clock {:.3} s\n",
+            f.settings.seed, f.dropped_cycles, f.max_measurement_error, f.plant_duration
+        );
+    }
     out += &format!(
         "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us\n",
         m.solve_time_us.median, m.solve_time_us.p99, m.solve_time_us.max

@@ -13,11 +13,13 @@ use nullspace_solvers::{
     ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
+mod faults;
 mod objectives;
 mod spec;
 mod trajectory;
 mod values;
 
+pub use faults::{FaultsSpec, PerAxis, PerName, Slip};
 pub use spec::*;
 pub use values::scalar;
 use values::{initial_state, input_index, positive_finite};
@@ -230,6 +232,12 @@ impl Scenario {
         .map_err(|source| CliError::control(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
             simulation.monitor_clearance(scene);
+        }
+        if let Some(spec) = &spec.faults {
+            let faults = faults::faults(path, spec, model.as_ref(), self.spec.period)?;
+            simulation
+                .inject_faults(faults)
+                .map_err(|e| faults::field_error(path, e))?;
         }
         Ok(simulation)
     }

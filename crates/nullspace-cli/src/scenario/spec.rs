@@ -60,6 +60,8 @@ pub struct ScenarioFile {
     /// Actuator model between command and plant.
     #[serde(default)]
     pub actuator: ActuatorSpec,
+    /// Faults injected by the simulation (docs/faults.md); absent: none.
+    pub faults: Option<super::FaultsSpec>,
     /// Input weights `M` by input name (default 1).
     #[serde(default)]
     pub input_weights: BTreeMap<String, f64>,

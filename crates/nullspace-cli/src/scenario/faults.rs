@@ -1,0 +1,140 @@
+//! `[faults]`: what the offline simulation injects between plant and controller
+//! (docs/faults.md). The serde types and their conversion into [`Faults`].
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use nullspace_control::{ControlError, Faults};
+use nullspace_kinematics::KinematicModel;
+use serde::Deserialize;
+
+use crate::CliError;
+
+/// `[faults]`; every key defaults to no fault.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultsSpec {
+    /// Seed of every random draw.
+    #[serde(default)]
+    pub seed: u64,
+    /// Noise standard deviation on `q`: one value for every coordinate, or by coordinate name.
+    pub q_noise: Option<PerName>,
+    /// Noise standard deviation on `h` (m): one value for every axis, or `[x, y, z]`.
+    pub h_noise: Option<PerAxis>,
+    /// Measurement delay in control periods.
+    #[serde(default)]
+    pub delay: usize,
+    /// Probability that a cycle's command is lost.
+    #[serde(default)]
+    pub drop_rate: f64,
+    /// Repeating pattern of dropped (`x`) and delivered (`.`) cycles.
+    pub drop_pattern: Option<String>,
+    /// Standard deviation of the plant's integration step (s).
+    #[serde(default)]
+    pub period_jitter: f64,
+    /// Wheel slip: one fraction for `u` and `w`, or `{ u = .., w = .. }`.
+    pub slip: Option<Slip>,
+}
+
+/// One value for all, or values by name.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PerName {
+    /// The same value everywhere.
+    All(f64),
+    /// By coordinate name; names not given get 0.
+    Named(BTreeMap<String, f64>),
+}
+
+/// One value for all three axes, or one per axis.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PerAxis {
+    /// The same value on x, y and z.
+    All(f64),
+    /// `[x, y, z]`.
+    Axes([f64; 3]),
+}
+
+/// Fractions of the unicycle inputs lost.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum Slip {
+    /// The same fraction of `u` and `w`.
+    Both(f64),
+    /// Per input; an input not given does not slip.
+    Inputs {
+        /// Fraction of `u` lost.
+        #[serde(default)]
+        u: f64,
+        /// Fraction of `w` lost.
+        #[serde(default)]
+        w: f64,
+    },
+}
+
+/// The faults `spec` describes for `model`; every error names its `faults.*` field.
+pub(super) fn faults(
+    path: &Path,
+    spec: &FaultsSpec,
+    model: &dyn KinematicModel,
+    period: f64,
+) -> Result<Faults, CliError> {
+    let q_noise = match &spec.q_noise {
+        None => Vec::new(),
+        Some(PerName::All(sigma)) => vec![*sigma; model.nq()],
+        Some(PerName::Named(named)) => {
+            let mut sigmas = vec![0.0; model.nq()];
+            for (name, &sigma) in named {
+                let index = model
+                    .coordinate_names()
+                    .iter()
+                    .position(|n| n == name)
+                    .ok_or_else(|| {
+                        CliError::field(
+                            path,
+                            format!("faults.q_noise.{name}"),
+                            format!(
+                                "robot `{}` has no coordinate `{name}` (coordinates: {})",
+                                model.name(),
+                                model.coordinate_names().join(", ")
+                            ),
+                        )
+                    })?;
+                sigmas[index] = sigma;
+            }
+            sigmas
+        }
+    };
+    let faults = Faults {
+        seed: spec.seed,
+        q_noise,
+        h_noise: match spec.h_noise {
+            None => [0.0; 3],
+            Some(PerAxis::All(sigma)) => [sigma; 3],
+            Some(PerAxis::Axes(axes)) => axes,
+        },
+        delay: spec.delay,
+        drop_rate: spec.drop_rate,
+        drop_pattern: spec.drop_pattern.clone(),
+        period_jitter: spec.period_jitter,
+        slip: spec.slip.as_ref().map(|slip| match *slip {
+            Slip::Both(s) => [s, s],
+            Slip::Inputs { u, w } => [u, w],
+        }),
+    };
+    faults
+        .validate(model, period)
+        .map_err(|e| field_error(path, e))?;
+    Ok(faults)
+}
+
+/// A fault error under its own field, in the scenario's error style.
+pub(super) fn field_error(path: &Path, error: ControlError) -> CliError {
+    match error {
+        ControlError::InvalidFault { field, message } => {
+            CliError::field(path, format!("faults.{field}"), message)
+        }
+        other => CliError::field(path, "faults", other),
+    }
+}
