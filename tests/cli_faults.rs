@@ -166,7 +166,7 @@ fn bad_fault_settings_name_their_field() {
         (
             "robots/omni-panda/pose.toml",
             &["faults.slip=0.1"],
-            "field `faults.slip`: wheel slip is modelled on unicycle bases only; robot",
+            "field `faults.slip`: wheel slip is modelled on unicycle bases only; the base of robot",
         ),
     ];
     for (scenario, sets, expected) in cases {

@@ -105,35 +105,43 @@ pub fn render(input: &ReportInput<'_>) -> Result<Vec<Figure>, ReportError> {
     register_font();
     figures::specs(input)
         .into_iter()
-        .map(|spec| {
-            let height = PANEL_HEIGHT * spec.panels.len().max(1) as u32;
-            let fail = |e: String| ReportError::Draw {
-                figure: spec.name.to_string(),
-                message: e,
-            };
-            let mut svg = String::new();
-            {
-                let area = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
-                plot::draw(&area, &spec.panels).map_err(|e| fail(format!("{e:?}")))?;
-            }
-            let mut rgb = vec![0u8; (WIDTH * height * 3) as usize];
-            {
-                let area =
-                    BitMapBackend::with_buffer(&mut rgb, (WIDTH, height)).into_drawing_area();
-                plot::draw(&area, &spec.panels).map_err(|e| fail(format!("{e:?}")))?;
-            }
-            let png = encode_png(&rgb, WIDTH, height).map_err(|message| ReportError::Png {
-                figure: spec.name.to_string(),
-                message,
-            })?;
-            Ok(Figure {
-                name: spec.name,
-                title: spec.title,
-                svg,
-                png,
-            })
-        })
+        .map(|spec| render_panels(spec.name, spec.title, &spec.panels))
         .collect()
+}
+
+/// Draws one figure of `panels` (stacked, each 420 pixels high) as SVG and PNG, for figures
+/// outside a run's report (parameter studies).
+pub fn render_panels(
+    name: &'static str,
+    title: String,
+    panels: &[plot::Panel],
+) -> Result<Figure, ReportError> {
+    register_font();
+    let height = PANEL_HEIGHT * panels.len().max(1) as u32;
+    let fail = |e: String| ReportError::Draw {
+        figure: name.to_string(),
+        message: e,
+    };
+    let mut svg = String::new();
+    {
+        let area = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        plot::draw(&area, panels).map_err(|e| fail(format!("{e:?}")))?;
+    }
+    let mut rgb = vec![0u8; (WIDTH * height * 3) as usize];
+    {
+        let area = BitMapBackend::with_buffer(&mut rgb, (WIDTH, height)).into_drawing_area();
+        plot::draw(&area, panels).map_err(|e| fail(format!("{e:?}")))?;
+    }
+    let png = encode_png(&rgb, WIDTH, height).map_err(|message| ReportError::Png {
+        figure: name.to_string(),
+        message,
+    })?;
+    Ok(Figure {
+        name,
+        title,
+        svg,
+        png,
+    })
 }
 
 fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, String> {

@@ -37,6 +37,24 @@ pub struct Plot2d {
     pub sketches: Vec<Vec<(f64, f64)>>,
     /// Same scale on both axes (top views).
     pub equal_aspect: bool,
+    /// Where the legend goes (place it where the data are not).
+    pub legend: Legend,
+    /// Mark every point of every line (sparse data such as parameter studies).
+    pub markers: bool,
+    /// Fixed y range, so that stacked panels share a scale (default: fitted to the data).
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Corner of the legend box.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Legend {
+    /// Upper right (the default).
+    #[default]
+    UpperRight,
+    /// Upper left.
+    UpperLeft,
+    /// Lower right.
+    LowerRight,
 }
 
 /// A labelled 3D line: legend, points `(x, y, z)`, colour index.
@@ -135,7 +153,7 @@ fn draw_2d<DB: DrawingBackend>(
                 .flat_map(|d| [d.1 - d.2, d.1 + d.2]),
         );
     let (mut x0, mut x1) = span(xs);
-    let (mut y0, mut y1) = span(ys);
+    let (mut y0, mut y1) = plot.y_range.unwrap_or_else(|| span(ys));
     if plot.equal_aspect {
         let (w, h) = area.dim_in_pixel();
         let (plot_w, plot_h) = ((w as f64 - 80.0).max(10.0), (h as f64 - 70.0).max(10.0));
@@ -203,6 +221,20 @@ fn draw_2d<DB: DrawingBackend>(
         drawn
             .label(series.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+        if plot.markers {
+            let fill = color(series.color).filled();
+            if series.dashed {
+                // Hollow squares for dashed lines: told apart in grey print too.
+                chart.draw_series(
+                    series
+                        .points
+                        .iter()
+                        .map(|&p| EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], style)),
+                )?;
+            } else {
+                chart.draw_series(series.points.iter().map(|&p| Circle::new(p, 4, fill)))?;
+            }
+        }
     }
     if !plot.series.is_empty() {
         chart
@@ -210,7 +242,11 @@ fn draw_2d<DB: DrawingBackend>(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
             .label_font(("sans-serif", 12))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(match plot.legend {
+                Legend::UpperRight => SeriesLabelPosition::UpperRight,
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .draw()?;
     }
     Ok(())

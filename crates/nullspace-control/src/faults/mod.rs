@@ -137,7 +137,7 @@ impl Faults {
                 return fail(
                     "slip".into(),
                     format!(
-                        "wheel slip is modelled on unicycle bases only; robot `{}` has a {} base",
+                        "wheel slip is modelled on unicycle bases only; the base of robot `{}` is {}",
                         model.name(),
                         model.base_kind()
                     ),
