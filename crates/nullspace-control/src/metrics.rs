@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use nullspace_kinematics::Limits;
 use serde::Serialize;
 
-use crate::{SimulationLog, TaskKind};
+use crate::{Faults, SimulationLog, TaskKind};
 
 /// Tolerance below which an excursion past a limit is rounding, not a violation.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
@@ -117,6 +117,27 @@ pub struct Metrics {
     /// Whether any coordinate ever left its initial value (a run whose every command was
     /// zero, or whose every step fell back to a stop, did not move).
     pub robot_moved: bool,
+    /// The faults injected and what they did (absent without faults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultStats>,
+}
+
+/// The faults of a run: their settings and counts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultStats {
+    /// The settings used.
+    pub settings: Faults,
+    /// Control cycles whose command never reached the drives.
+    pub dropped_cycles: usize,
+    /// Largest distance between the measured and the true tool position (m).
+    #[serde(serialize_with = "real")]
+    pub max_measurement_error: f64,
+    /// The plant's own clock at the end of the run (s); `steps * T0` without jitter.
+    #[serde(serialize_with = "real")]
+    pub plant_duration: f64,
+    /// Largest `|dt - T0|` of the plant's integration steps (s).
+    #[serde(serialize_with = "real")]
+    pub max_period_deviation: f64,
 }
 
 /// Task relaxation through the QP slack.
@@ -165,7 +186,34 @@ impl Metrics {
                 max_slack: log.slack.iter().copied().fold(0.0, f64::max),
             },
             robot_moved: (1..rows).any(|k| log.q_row(k) != log.q_row(0)),
+            faults: log
+                .faults
+                .as_ref()
+                .map(|settings| fault_stats(log, settings)),
         }
+    }
+}
+
+fn fault_stats(log: &SimulationLog, settings: &Faults) -> FaultStats {
+    let measurement = log
+        .measured_h
+        .iter()
+        .zip(&log.h)
+        .map(|(m, h)| {
+            ((m[0] - h[0]).powi(2) + (m[1] - h[1]).powi(2) + (m[2] - h[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+    let steps = log.rows().saturating_sub(1);
+    let clock = &log.plant_time;
+    FaultStats {
+        settings: settings.clone(),
+        dropped_cycles: log.dropped.iter().filter(|&&d| d).count(),
+        max_measurement_error: measurement,
+        plant_duration: clock.last().copied().unwrap_or(steps as f64 * log.period),
+        max_period_deviation: clock
+            .windows(2)
+            .map(|w| (w[1] - w[0] - log.period).abs())
+            .fold(0.0, f64::max),
     }
 }
 
