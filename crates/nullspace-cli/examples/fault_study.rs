@@ -8,8 +8,9 @@
 //!
 //! Every cell runs `robots/akasha/experiment1.toml` (30 s, exact plant) through the same path
 //! as `nullspace run` with `--set faults.h_noise=.. --set faults.drop_rate=.. --set
-//! faults.seed=..` (and `qp.time_limit=inf`, so that no cell depends on the machine's speed), reads `tracking_error.max_after_settling` from the summary, and averages
-//! it over the seeds. Prints the Markdown table and writes `fault_study.md`, `.svg` and `.png`.
+//! faults.seed=..`, reads `tracking_error.max_after_settling` from the summary, and averages
+//! it over the seeds (the QP has no wall-clock limit by default, so no cell depends on the
+//! machine's speed). Prints the Markdown table and writes `fault_study.md`, `.svg` and `.png`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,8 +35,6 @@ fn settled_error_mm(solver: &str, noise_mm: f64, drop_rate: f64) -> Result<f64, 
                 format!("faults.seed={seed}"),
                 format!("faults.h_noise={}", noise_mm / 1000.0),
                 format!("faults.drop_rate={drop_rate}"),
-                // No wall-clock limit: the table must not depend on the build or the machine.
-                "qp.time_limit=inf".to_string(),
             ],
             no_plots: true,
             ..RunOptions::default()
