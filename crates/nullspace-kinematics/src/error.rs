@@ -24,6 +24,57 @@ pub enum KinematicsError {
         /// What the parser said.
         message: String,
     },
+    /// The URDF's XML is malformed or nests too deeply; found before urdf-rs parses it, so that
+    /// the position is exact and no input can exhaust the parser's stack.
+    #[error("cannot parse URDF {}: line {line}, column {column}: {problem}", path.display())]
+    Xml {
+        /// The URDF file (or `<string>` when parsed from memory).
+        path: PathBuf,
+        /// 1-based line of the problem.
+        line: u32,
+        /// 1-based column (in characters) of the problem.
+        column: u32,
+        /// What is wrong.
+        problem: XmlProblem,
+    },
+    /// Two links, or two joints, of a URDF share a name.
+    #[error("{}: two {kind}s are named `{name}`; {kind} names must be unique", path.display())]
+    DuplicateName {
+        /// The URDF file.
+        path: PathBuf,
+        /// `link` or `joint`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A joint's parent or child link is not declared with `<link>`.
+    #[error("{}: joint `{joint}` has {role} link `{link}`, which is not declared{}", path.display(), did_you_mean(suggestion.as_deref()))]
+    UndeclaredLink {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint naming the link.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The link name as written.
+        link: String,
+        /// The closest declared link name, when one is close.
+        suggestion: Option<String>,
+    },
+    /// A moving joint is named like a coordinate or input of the robot's base.
+    #[error("{}: joint `{joint}` has the name of a {base} base {what}; rename the joint (base names: {reserved})", path.display())]
+    ReservedJointName {
+        /// The URDF file.
+        path: PathBuf,
+        /// The joint.
+        joint: String,
+        /// The base kind.
+        base: crate::BaseKind,
+        /// `coordinate` or `input`.
+        what: &'static str,
+        /// The base's coordinate and input names.
+        reserved: String,
+    },
     /// The robot manifest is not valid TOML or does not match the manifest format.
     #[error("invalid robot manifest {}: {message}", path.display())]
     Manifest {
@@ -128,4 +179,65 @@ pub enum KinematicsError {
         /// The value.
         value: f64,
     },
+}
+
+/// What the pre-scan of a URDF's XML found wrong (see [`KinematicsError::Xml`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum XmlProblem {
+    /// Elements nest deeper than the limit.
+    #[error("elements nest more than {max} levels deep (real URDFs nest fewer than 10)")]
+    TooDeep {
+        /// The deepest nesting accepted.
+        max: usize,
+    },
+    /// An element follows the root element.
+    #[error(
+        "a second root element `<{name}>` after `</{root}>`; a URDF has exactly one root element"
+    )]
+    SecondRoot {
+        /// The element found after the root.
+        name: String,
+        /// The root element.
+        root: String,
+    },
+    /// An end tag does not match the innermost open element.
+    #[error("`</{found}>` closes `<{expected}>`, opened at line {line}, column {column}")]
+    MismatchedEnd {
+        /// The end tag found.
+        found: String,
+        /// The element it should have closed.
+        expected: String,
+        /// Line of the open tag.
+        line: u32,
+        /// Column of the open tag.
+        column: u32,
+    },
+    /// An end tag with no element open.
+    #[error("`</{name}>` closes no open element")]
+    UnexpectedEnd {
+        /// The end tag found.
+        name: String,
+    },
+    /// The document ends while an element is open (reported at its start tag).
+    #[error("`<{name}>` is never closed")]
+    Unclosed {
+        /// The open element.
+        name: String,
+    },
+    /// The document ends inside a tag, comment, CDATA section or processing instruction.
+    #[error("the document ends inside {what} started here")]
+    Unterminated {
+        /// What was being read.
+        what: &'static str,
+    },
+    /// The document has no element at all.
+    #[error("no root element (expected `<robot>`)")]
+    NoRoot,
+    /// The text breaks an XML tokenizer rule.
+    #[error("{0}")]
+    Syntax(&'static str),
+}
+
+fn did_you_mean(suggestion: Option<&str>) -> String {
+    suggestion.map_or_else(String::new, |s| format!(" (did you mean `{s}`?)"))
 }

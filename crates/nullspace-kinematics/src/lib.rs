@@ -25,14 +25,14 @@ mod urdf;
 pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
 pub use chain::{Chain, ChainLink, Joint, JointKind};
-pub use error::KinematicsError;
+pub use error::{KinematicsError, XmlProblem};
 pub use geometry::{CollisionShape, Primitive, ShapeSource};
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
 };
 pub use model::{KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
-pub use urdf::UrdfDocument;
+pub use urdf::{MAX_XML_DEPTH, UrdfDocument};
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
 /// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given

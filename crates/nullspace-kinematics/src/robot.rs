@@ -76,6 +76,7 @@ impl Robot {
         base: BaseKind,
     ) -> Result<Self, KinematicsError> {
         let chain = doc.chain(base_link, tip_link)?;
+        check_joint_names(doc, &chain, base)?;
         let collision = doc.collision_shapes(&chain)?;
         let mut robot = Robot::new(doc.robot.name.clone(), base, chain);
         robot.collision = collision;
@@ -323,6 +324,38 @@ impl Robot {
                 }),
         )
     }
+}
+
+/// Coordinates and inputs are addressed by name (scenario targets, limits, logs), so a moving
+/// joint must not take a base name; joint names are already unique within the URDF.
+fn check_joint_names(
+    doc: &UrdfDocument,
+    chain: &Chain,
+    base: BaseKind,
+) -> Result<(), KinematicsError> {
+    for joint in &chain.joints {
+        let what = if base.coordinate_names().contains(&joint.name.as_str()) {
+            "coordinate"
+        } else if base.input_names().contains(&joint.name.as_str()) {
+            "input"
+        } else {
+            continue;
+        };
+        return Err(KinematicsError::ReservedJointName {
+            path: doc.path.clone(),
+            joint: joint.name.clone(),
+            base,
+            what,
+            reserved: base
+                .coordinate_names()
+                .iter()
+                .chain(base.input_names())
+                .copied()
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    Ok(())
 }
 
 impl KinematicModel for Robot {

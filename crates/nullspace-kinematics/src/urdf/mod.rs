@@ -10,9 +10,13 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::{
-    Chain, ChainLink, CollisionShape, Joint, JointKind, KinematicsError, Primitive, ShapeSource,
-};
+use crate::{Chain, ChainLink, Joint, JointKind, KinematicsError, XmlProblem};
+
+mod collision;
+mod validate;
+mod xml_scan;
+
+pub use xml_scan::MAX_XML_DEPTH;
 
 /// A parsed URDF together with the file it came from (for error messages).
 #[derive(Debug, Clone)]
@@ -35,13 +39,26 @@ impl UrdfDocument {
     }
 
     /// Parses URDF text; `path` is only used to name the source in errors.
+    ///
+    /// Before urdf-rs sees the text, a scan rejects nesting deeper than [`MAX_XML_DEPTH`],
+    /// mis-nested or unclosed tags and anything after the root element, each with its line and
+    /// column. After parsing, the document must be one tree of uniquely named links and joints
+    /// whose parent and child links are all declared.
     pub fn parse(text: &str, path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         let path = path.as_ref().to_path_buf();
+        xml_scan::scan(text, MAX_XML_DEPTH).map_err(|issue| KinematicsError::Xml {
+            path: path.clone(),
+            line: issue.line,
+            column: issue.column,
+            problem: issue.problem,
+        })?;
         let robot = urdf_rs::read_from_string(text).map_err(|err| KinematicsError::UrdfParse {
             path: path.clone(),
             message: err.to_string(),
         })?;
-        Ok(UrdfDocument { robot, path })
+        let doc = UrdfDocument { robot, path };
+        validate::validate(&doc)?;
+        Ok(doc)
     }
 
     /// The root link: the one link that is no joint's child.
@@ -172,61 +189,6 @@ impl UrdfDocument {
         })
     }
 
-    /// The `<collision>` primitives (box, cylinder, sphere, capsule) of every link of `chain`.
-    /// Meshes are skipped: declare capsules in the manifest for links that only have meshes.
-    pub fn collision_shapes(&self, chain: &Chain) -> Result<Vec<CollisionShape>, KinematicsError> {
-        let mut shapes = Vec::new();
-        for (index, chain_link) in chain.links.iter().enumerate() {
-            let Some(link) = self.robot.links.iter().find(|l| l.name == chain_link.name) else {
-                continue;
-            };
-            for collision in &link.collision {
-                let context = format!("{}: link `{}` <collision>", self.path.display(), link.name);
-                let origin = pose(&context, &collision.origin)?;
-                let positive = |field: &str, value: f64| {
-                    if value > 0.0 && value.is_finite() {
-                        Ok(value)
-                    } else {
-                        Err(KinematicsError::InvalidValue {
-                            context: context.clone(),
-                            field: field.into(),
-                            value,
-                            expected: "a positive, finite size",
-                        })
-                    }
-                };
-                let primitive = match &collision.geometry {
-                    urdf_rs::Geometry::Box { size } => Primitive::Box {
-                        size: Vector3::new(
-                            positive("box size", size[0])?,
-                            positive("box size", size[1])?,
-                            positive("box size", size[2])?,
-                        ),
-                    },
-                    urdf_rs::Geometry::Cylinder { radius, length } => Primitive::Cylinder {
-                        radius: positive("cylinder radius", *radius)?,
-                        length: positive("cylinder length", *length)?,
-                    },
-                    urdf_rs::Geometry::Capsule { radius, length } => Primitive::Capsule {
-                        radius: positive("capsule radius", *radius)?,
-                        length: positive("capsule length", *length)?,
-                    },
-                    urdf_rs::Geometry::Sphere { radius } => Primitive::Sphere {
-                        radius: positive("sphere radius", *radius)?,
-                    },
-                    urdf_rs::Geometry::Mesh { .. } => continue,
-                };
-                shapes.push(CollisionShape {
-                    link: index,
-                    origin,
-                    primitive,
-                    source: ShapeSource::Urdf,
-                });
-            }
-        }
-        Ok(shapes)
-    }
-
     fn origin(&self, joint: &urdf_rs::Joint) -> Result<Isometry3<f64>, KinematicsError> {
         pose(&self.joint_context(joint), &joint.origin)
     }
@@ -264,6 +226,25 @@ impl UrdfDocument {
             // Continuous joints have no range; 0..0 is what an omitted <limit> parses to.
             return Ok((f64::NEG_INFINITY, f64::INFINITY, max_velocity));
         }
+        // URDF 1.2 reads an omitted bound as -inf (lower) or +inf (upper), which means "not
+        // limited" on that side; any other infinity was written (or overflowed) in the file,
+        // and a range at infinity (`lower = upper = inf`) limits nothing sensibly.
+        let omitted_means_infinite = self.urdf_version_at_least_1_2();
+        for (field, value, omitted) in [
+            ("limit lower", lower, f64::NEG_INFINITY),
+            ("limit upper", upper, f64::INFINITY),
+        ] {
+            let from_omission = omitted_means_infinite && value == omitted;
+            if value.is_infinite() && !from_omission {
+                return Err(self.invalid(
+                    joint,
+                    field,
+                    value,
+                    "a finite bound; for a joint without position limits omit `lower` and `upper` \
+                     from <limit>, or make it a continuous joint",
+                ));
+            }
+        }
         if lower > upper {
             return Err(self.invalid(
                 joint,
@@ -273,6 +254,18 @@ impl UrdfDocument {
             ));
         }
         Ok((lower, upper, max_velocity))
+    }
+
+    /// URDF 1.2 changed how omitted limits read; `version="1.2"` or later opts in.
+    fn urdf_version_at_least_1_2(&self) -> bool {
+        let Some(version) = self.robot.version.as_deref() else {
+            return false;
+        };
+        let mut parts = version.trim().splitn(2, '.').map(|p| p.parse::<u32>().ok());
+        match (parts.next().flatten(), parts.next().flatten()) {
+            (Some(major), Some(minor)) => (major, minor) >= (1, 2),
+            _ => false,
+        }
     }
 
     fn invalid(
