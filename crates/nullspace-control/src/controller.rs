@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
-use nullspace_objectives::{Constraint, Objective, ObjectiveContext};
+use nullspace_objectives::{Constraint, Objective, ObjectiveContext, ObjectiveError};
 use nullspace_solvers::{
     PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
     VelocityProblem,
@@ -265,6 +265,20 @@ impl TrackingController {
             entry
                 .objective
                 .preferred_velocity(&ctx, &mut self.objective_velocity)?;
+            // A NaN here would pass through the closed form into the command unnoticed.
+            if let Some(i) = (0..self.objective_velocity.len())
+                .find(|&i| !(entry.weight * self.objective_velocity[i]).is_finite())
+            {
+                return Err(ObjectiveError::NonFinite {
+                    objective: entry.objective.name().to_string(),
+                    field: format!(
+                        "preferred velocity v0 of input `{}`",
+                        model.input_names()[i]
+                    ),
+                    value: entry.weight * self.objective_velocity[i],
+                }
+                .into());
+            }
             self.problem
                 .preferred
                 .axpy(entry.weight, &self.objective_velocity, 1.0);

@@ -106,3 +106,46 @@ fn objectives_leave_the_task_error_unchanged() {
         }
     }
 }
+
+/// Writes one non-finite entry into v0, as a buggy or overflowing objective might.
+struct Broken(f64);
+
+impl Objective for Broken {
+    fn name(&self) -> &str {
+        "broken-gradient"
+    }
+
+    fn preferred_velocity(
+        &mut self,
+        _ctx: &nullspace_objectives::ObjectiveContext<'_>,
+        out: &mut nalgebra::DVector<f64>,
+    ) -> Result<(), nullspace_objectives::ObjectiveError> {
+        out[3] = self.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn a_non_finite_preferred_velocity_is_an_error_naming_the_objective() {
+    let robot = Arc::new(Robot::from_manifest(AKASHA).unwrap());
+    let q = [0.0, -1.0, 0.0, 0.3, 0.8, -0.9];
+    let pose = nalgebra::Isometry3::translation(0.6, -1.0, 0.45);
+    // NaN and infinity from the objective itself, and a finite value its weight overflows.
+    for (value, weight) in [(f64::NAN, 1.0), (f64::NEG_INFINITY, 1.0), (1e300, 1e10)] {
+        let model: Arc<dyn KinematicModel> = robot.clone();
+        let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+        let mut controller =
+            TrackingController::new(model, task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+        controller
+            .add_objective(weight, Box::new(Broken(value)))
+            .unwrap();
+        let err = controller.step(&q, None, &pose, &pose).unwrap_err();
+        let message = err.to_string();
+        assert!(
+            message.contains("broken-gradient")
+                && message.contains("v0")
+                && message.contains("`q2`"),
+            "{value} x {weight}: {message}"
+        );
+    }
+}
