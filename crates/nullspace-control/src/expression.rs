@@ -11,7 +11,10 @@ use crate::ControlError;
 pub struct TimeExpression {
     source: String,
     field: String,
-    expression: FlatEx<f64>,
+    // Boxed: a FlatEx keeps its nodes inline (tens of KiB), and every move of an unboxed one
+    // through trajectories and scenarios took enough stack in debug builds to overflow a
+    // 2 MiB thread while loading one scenario.
+    expression: Box<FlatEx<f64>>,
     roles: [Role; 3],
     arity: usize,
 }
@@ -55,7 +58,7 @@ impl TimeExpression {
             source: source.to_string(),
             field: field.to_string(),
             arity: names.len(),
-            expression,
+            expression: Box::new(expression),
             roles,
         })
     }
