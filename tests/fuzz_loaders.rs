@@ -18,7 +18,7 @@ use nullspace_control::{TimeExpression, evaluate_constant};
 use nullspace_kinematics::{BaseKind, Robot, UrdfDocument};
 
 const ROBOTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots");
-const DEFAULT_SEED: u64 = 0x5eed_8_2024;
+const DEFAULT_SEED: u64 = 0x5eed_2024;
 const DEFAULT_CASES: usize = 4000;
 /// Mutated inputs stay small so that every case is quick.
 const MAX_INPUT: usize = 64 * 1024;
@@ -47,78 +47,14 @@ impl Rng {
 /// Tokens that have broken parsers before: extreme and non-finite numbers, quotes, markup,
 /// deep nesting, empty strings and non-ASCII text.
 fn interesting(rng: &mut Rng) -> String {
+    #[rustfmt::skip]
     const TOKENS: &[&str] = &[
-        "1e308",
-        "-1e308",
-        "1e309",
-        "nan",
-        "-nan",
-        "inf",
-        "-inf",
-        "+inf",
-        "1e-320",
-        "0",
-        "-0",
-        "-1",
-        "18446744073709551616",
-        "99999999999999999999999999",
-        "\"",
-        "'",
-        "\"\"",
-        "''",
-        "<",
-        ">",
-        "/>",
-        "</",
-        "]]",
-        "]]>",
-        "<![CDATA[",
-        "<!--",
-        "-->",
-        "<?",
-        "?>",
-        "&",
-        "&amp;",
-        "&#0;",
-        "&#xFFFFFFFF;",
-        "=",
-        "[",
-        "]",
-        "{",
-        "}",
-        "[[",
-        "]]",
-        ",",
-        ".",
-        "#",
-        "\n",
-        "\r\n",
-        "\t",
-        " ",
-        "\0",
-        "\u{feff}",
-        "é",
-        "∞",
-        "🤖",
-        "\u{202e}",
-        "t",
-        "pi",
-        "(",
-        ")",
-        "/0",
-        "^",
-        "sqrt(-1)",
-        "ln(0)",
-        "1/0",
-        "0/0",
-        "e",
-        "E",
-        "name",
-        "link",
-        "joint",
-        "robot",
-        "x",
-        "q2",
+        "1e308", "-1e308", "1e309", "nan", "-nan", "inf", "-inf", "+inf", "1e-320", "0", "-0",
+        "-1", "18446744073709551616", "99999999999999999999999999", "\"", "'", "\"\"", "''",
+        "<", ">", "/>", "</", "]]", "]]>", "<![CDATA[", "<!--", "-->", "<?", "?>", "&", "&amp;",
+        "&#0;", "&#xFFFFFFFF;", "=", "[", "]", "{", "}", "[[", ",", ".", "#", "\n", "\r\n",
+        "\t", " ", "\0", "\u{feff}", "é", "∞", "🤖", "\u{202e}", "t", "pi", "(", ")", "/0", "^",
+        "sqrt(-1)", "ln(0)", "1/0", "0/0", "e", "E", "name", "link", "joint", "robot", "x", "q2",
     ];
     match rng.below(9) {
         8 => {
@@ -136,7 +72,7 @@ fn interesting(rng: &mut Rng) -> String {
     }
 }
 
-/// One to four random edits of `input`.
+/// One to four random edits of `input`, mostly one.
 fn mutate(rng: &mut Rng, input: &[u8]) -> Vec<u8> {
     let mut bytes = input.to_vec();
     // Mostly one edit, so that many inputs stay close enough to valid to reach deep code.
@@ -316,9 +252,13 @@ fn feed(target: Target, bytes: &[u8], folder: &Path, name: &str, scratch: &Path)
             }
             // Build, then run a few steps only: the loaders are under test, not long runs.
             scenario.spec.duration = scenario.spec.duration.min(3.0 * scenario.spec.period);
-            match scenario.simulation().map(|s| s.run(|_, _| {})) {
-                Ok(Ok(_)) => "ran",
-                _ => "built",
+            let Ok(simulation) = scenario.simulation() else {
+                return "built";
+            };
+            if simulation.run(|_, _| {}).is_ok() {
+                "ran"
+            } else {
+                "built"
             }
         }
         Target::Expression => {
