@@ -254,9 +254,26 @@ pub fn human_summary(s: &Summary) -> String {
         m.damped_steps,
         m.bound_violation_steps
     );
+    if let Some(f) = &m.faults {
+        out += &format!(
+            "  faults           seed {}, {} cycles dropped, measured h off by up to {:.4} m, plant clock {:.3} s\n",
+            f.settings.seed, f.dropped_cycles, f.max_measurement_error, f.plant_duration
+        );
+    }
     out += &format!(
         "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us\n",
         m.solve_time_us.median, m.solve_time_us.p99, m.solve_time_us.max
     );
+    if m.fallback_steps > 0 {
+        out += &format!(
+            "  FALLBACK         the solver failed on {} of {} steps: those commands are the safe fallback (the closed form scaled into the bounds, or a stop)\n",
+            m.fallback_steps,
+            s.steps + 1
+        );
+    }
+    if !m.robot_moved {
+        out +=
+            "  MOTION           the robot never moved: every coordinate kept its initial value\n";
+    }
     out
 }

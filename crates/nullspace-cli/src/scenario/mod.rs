@@ -7,19 +7,23 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::{CliError, overrides};
-use nullspace_control::{Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController};
+use nullspace_control::{
+    Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController, step_count,
+};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_solvers::{
-    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
+    ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
+mod faults;
 mod objectives;
 mod spec;
 mod trajectory;
 mod values;
 
+pub use faults::{FaultsSpec, PerAxis, PerName, Slip};
 pub use spec::*;
-pub use values::scalar;
+pub use values::{constant, scalar};
 use values::{initial_state, input_index, positive_finite};
 
 /// A scenario read, overridden and validated, with its robot loaded.
@@ -107,6 +111,14 @@ impl Scenario {
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scenario".into())
         });
+        check_folder_name(&name).map_err(|message| {
+            let field = if spec.name.is_some() {
+                "name"
+            } else {
+                "(file name)"
+            };
+            CliError::field(path, field, format!("`{name}` {message}"))
+        })?;
         positive_finite(path, "period", spec.period)?;
         if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
             return Err(CliError::field(
@@ -118,6 +130,8 @@ impl Scenario {
                 ),
             ));
         }
+        step_count(spec.duration, spec.period, spec.max_steps)
+            .map_err(|e| CliError::field(path, "duration", e))?;
         let plant =
             PlantKind::from_name(&spec.plant).map_err(|e| CliError::field(path, "plant", e))?;
         let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
@@ -206,7 +220,15 @@ impl Scenario {
             for (name, &w) in &spec.input_weights {
                 let field = format!("input_weights.{name}");
                 let i = input_index(path, &field, model.as_ref(), name)?;
-                positive_finite(path, &field, w)?;
+                if !(w.is_finite() && w >= MIN_WEIGHT) {
+                    return Err(CliError::field(
+                        path,
+                        field,
+                        format!(
+                            "is {w}; an input weight must be finite and at least {MIN_WEIGHT:e} (so that 1/w is finite)"
+                        ),
+                    ));
+                }
                 weights[i] = w;
             }
             controller
@@ -219,17 +241,24 @@ impl Scenario {
             saturate: spec.actuator.saturate,
             time_constant: spec.actuator.time_constant,
         };
-        let mut simulation = Simulation::new(
+        let mut simulation = Simulation::with_max_steps(
             controller,
             trajectory,
             self.plant,
             actuator,
             &self.q0,
             spec.duration,
+            spec.max_steps,
         )
         .map_err(|source| CliError::control(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
             simulation.monitor_clearance(scene);
+        }
+        if let Some(spec) = &spec.faults {
+            let faults = faults::faults(path, spec, model.as_ref(), self.spec.period)?;
+            simulation
+                .inject_faults(faults)
+                .map_err(|e| faults::field_error(path, e))?;
         }
         Ok(simulation)
     }
@@ -277,5 +306,20 @@ impl Scenario {
             epsilon: settings.epsilon,
             lambda_max: settings.lambda_max,
         })
+    }
+}
+
+/// Whether `name` can be an output folder's name under `out/`: one plain path component.
+fn check_folder_name(name: &str) -> Result<(), &'static str> {
+    if name.trim().is_empty() {
+        Err("is empty; a scenario name becomes its output folder")
+    } else if name.contains(['/', '\\', '\0']) {
+        Err("contains a path separator; a scenario name becomes one output folder")
+    } else if name.starts_with('.') {
+        Err("starts with `.` (`..` would leave the output folder, `.x` would hide it)")
+    } else if name.chars().any(char::is_control) {
+        Err("contains a control character")
+    } else {
+        Ok(())
     }
 }
