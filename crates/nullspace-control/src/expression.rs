@@ -59,7 +59,10 @@ type Expression = FlatEx<f64, FloatOpsFactory<f64>, ScientificLiteral>;
 pub struct TimeExpression {
     source: String,
     field: String,
-    expression: Expression,
+    // Boxed: a FlatEx keeps its nodes inline (tens of KiB), and every move of an unboxed one
+    // through trajectories and scenarios took enough stack in debug builds to overflow a
+    // 2 MiB thread while loading one scenario.
+    expression: Box<Expression>,
     roles: [Role; 3],
     arity: usize,
 }
@@ -113,7 +116,7 @@ impl TimeExpression {
             source: source.to_string(),
             field: field.to_string(),
             arity: names.len(),
-            expression,
+            expression: Box::new(expression),
             roles,
         })
     }
