@@ -41,14 +41,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 0..=300 {
         let t = k as f64 * period;
         // One control step: q(k), h_d(k), h_d(k+1) -> v(k). It allocates nothing.
-        let outcome = controller.step(&q, None, &path.sample(t)?, &path.sample(t + period)?)?;
-        let v = controller.command();
+        let output = controller.step(&q, None, &path.sample(t)?, &path.sample(t + period)?)?;
+        let v = output.command;
         if k % 50 == 0 {
+            let error = output.error.iter().map(|e| e * e).sum::<f64>().sqrt();
             println!(
-                "t = {t:4.1} s   |e| = {:.5} m   u = {:+.3} m/s   w = {:+.3} rad/s",
-                outcome.error.fixed_rows::<3>(0).norm(),
-                v[0],
-                v[1]
+                "t = {t:4.1} s   |e| = {error:.5} m   u = {:+.3} m/s   w = {:+.3} rad/s",
+                v[0], v[1]
             );
         }
         // On a robot: send v to the drives. Here: move exactly as a unicycle would for T0.

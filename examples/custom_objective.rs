@@ -22,12 +22,12 @@ impl Objective for FaceTheTool {
 
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
-        let tool = ctx.kinematics.tool().translation.vector;
-        let base = ctx.kinematics.base().translation.vector;
-        let bearing = (tool.y - base.y).atan2(tool.x - base.x) - ctx.q[2];
+        let tool = ctx.data().tool().translation.vector;
+        let base = ctx.data().base().translation.vector;
+        let bearing = (tool.y - base.y).atan2(tool.x - base.x) - ctx.q()[2];
         let bearing = bearing.sin().atan2(bearing.cos()); // wrap to (-pi, pi]
         out[1] = self.gain * bearing; // the unicycle's turn input w
         Ok(())

@@ -48,7 +48,7 @@ pub mod prelude {
     pub use nullspace_kinematics::{
         AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot, load_robot,
     };
-    pub use nullspace_objectives::{Objective, ObjectiveContext, Posture};
+    pub use nullspace_objectives::{Limit, Objective, Posture, StepContext};
     pub use nullspace_solvers::{
         ClarabelQp, PseudoInverse, QpSettings, RedundancySolver, SolveReport, VelocityProblem,
     };

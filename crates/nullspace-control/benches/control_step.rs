@@ -47,6 +47,7 @@ fn bench_step(c: &mut Criterion, case: Case<'_>, solver: Box<dyn RedundancySolve
             controller
                 .step(std::hint::black_box(q), None, &target, &next)
                 .unwrap()
+                .report
         })
     });
 }

@@ -2,46 +2,38 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, DVector, Isometry3, Vector6};
+use nalgebra::{DMatrix, DVector, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
-use nullspace_objectives::{Constraint, Objective, ObjectiveContext, ObjectiveError};
-use nullspace_solvers::{
-    MIN_WEIGHT, PseudoInverse, QpFailure, RedundancySolver, SolveReport, SolveStatus, SolverError,
-    VelocityProblem,
+use nullspace_objectives::{
+    AccelerationLimit, CollisionData, CollisionModel, Limit, Objective, PositionLimit,
+    VelocityLimit,
 };
+use nullspace_solvers::{MIN_WEIGHT, PseudoInverse, RedundancySolver, VelocityProblem};
 
-use crate::bounds::scale_into_bounds;
-use crate::{ControlError, StepBounds, Task};
+use crate::{ControlError, Task};
 
-/// What one step produced, besides the command itself ([`TrackingController::command`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepOutcome {
-    /// The solver's report.
-    pub report: SolveReport,
-    /// Task error `e(k) = h_d(k) - h(k)` (orientation rows zero for position tasks).
-    pub error: Vector6<f64>,
-    /// Why the solver failed, when the command is the safe fallback instead of its answer.
-    pub failure: Option<QpFailure>,
-}
-
-/// A constraint with its own block of rows, so that writing it allocates nothing.
-struct ConstraintBlock {
-    constraint: Box<dyn Constraint>,
-    rows: DMatrix<f64>,
-    bounds: DVector<f64>,
+/// A limit with its own block of rows, so that writing it allocates nothing.
+pub(crate) struct LimitBlock {
+    pub(crate) limit: Box<dyn Limit>,
+    pub(crate) rows: DMatrix<f64>,
+    pub(crate) bounds: DVector<f64>,
 }
 
 /// An objective with its weight `H_i` in `v0 = sum_i H_i objective_i`.
-struct WeightedObjective {
-    weight: f64,
-    objective: Box<dyn Objective>,
+pub(crate) struct WeightedObjective {
+    pub(crate) weight: f64,
+    pub(crate) objective: Box<dyn Objective>,
 }
 
+/// Where the position limit sits among the limits; the acceleration band, when set, follows it
+/// (it yields to the velocity and position limits, so it must come after them).
+const POSITION_LIMIT: usize = 1;
+
 /// The paper's controller, generalised: task law (eq. 4-5), objectives in the null space, a
-/// pluggable solver (eq. 7 or a QP), velocity and position-limit bounds.
+/// pluggable solver (eq. 7 or a QP), and limits (velocity and position by default).
 ///
-/// Everything a step needs is allocated in [`TrackingController::new`]; [`step`](Self::step)
-/// allocates nothing (given allocation-free objectives and solver).
+/// Everything a step needs is allocated when the controller is built; [`step`](Self::step)
+/// allocates nothing (given allocation-free objectives, limits and solver).
 ///
 /// ```
 /// use std::sync::Arc;
@@ -55,27 +47,32 @@ struct WeightedObjective {
 ///     Arc::new(AkashaModel::default()), task, 0.1, Box::new(PseudoInverse::default())).unwrap();
 /// let target = Isometry3::from_parts(Translation3::new(0.7, 0.1, 0.4), UnitQuaternion::identity());
 /// let q = [0.0, 0.0, 0.0, 0.0, 0.5, -0.5];
-/// let outcome = controller.step(&q, None, &target, &target).unwrap();
-/// assert_eq!(controller.command().len(), 5);
-/// assert!(outcome.error.norm() > 0.0);
+/// let output = controller.step(&q, None, &target, &target).unwrap();
+/// assert_eq!(output.command.len(), 5);
+/// assert_eq!(output.error.len(), 3);
+/// assert!(output.fallback.is_none());
 /// ```
 pub struct TrackingController {
-    model: Arc<dyn KinematicModel>,
-    task: Task,
-    period: f64,
-    bounds: StepBounds,
-    solver: Box<dyn RedundancySolver>,
-    fallback: PseudoInverse,
-    objectives: Vec<WeightedObjective>,
-    constraints: Vec<ConstraintBlock>,
-    data: KinematicsData,
-    problem: VelocityProblem,
-    objective_velocity: DVector<f64>,
-    command: DVector<f64>,
+    pub(crate) model: Arc<dyn KinematicModel>,
+    pub(crate) task: Task,
+    pub(crate) period: f64,
+    pub(crate) solver: Box<dyn RedundancySolver>,
+    pub(crate) fallback: PseudoInverse,
+    pub(crate) objectives: Vec<WeightedObjective>,
+    pub(crate) limits: Vec<LimitBlock>,
+    pub(crate) has_acceleration_limit: bool,
+    pub(crate) collision: Option<(Arc<CollisionModel>, CollisionData)>,
+    pub(crate) data: KinematicsData,
+    pub(crate) problem: VelocityProblem,
+    pub(crate) objective_velocity: DVector<f64>,
+    pub(crate) command: DVector<f64>,
+    pub(crate) previous_command: DVector<f64>,
+    pub(crate) error: Vector6<f64>,
 }
 
 impl TrackingController {
-    /// A controller for `task` on `model` with period `period` (seconds) and `solver`.
+    /// A controller for `task` on `model` with period `period` (seconds) and `solver`, with the
+    /// model's velocity limits and its position limits over one period (gain 1).
     pub fn new(
         model: Arc<dyn KinematicModel>,
         task: Task,
@@ -86,20 +83,71 @@ impl TrackingController {
             return Err(ControlError::InvalidPeriod(period));
         }
         let (m, nv) = (task.rows(), model.nv());
-        Ok(TrackingController {
+        let mut controller = TrackingController {
             data: model.new_data(),
             problem: VelocityProblem::new(m, nv),
             objective_velocity: DVector::zeros(nv),
             command: DVector::zeros(nv),
+            previous_command: DVector::zeros(nv),
+            error: Vector6::zeros(),
             model,
             task,
             period,
-            bounds: StepBounds::default(),
             solver,
             fallback: PseudoInverse::default(),
             objectives: Vec::new(),
-            constraints: Vec::new(),
-        })
+            limits: Vec::new(),
+            has_acceleration_limit: false,
+            collision: None,
+        };
+        controller.add_limit(Box::new(VelocityLimit))?;
+        controller.add_limit(Box::new(PositionLimit::default()))?;
+        Ok(controller)
+    }
+
+    /// Gives the controller the collision bodies and obstacles that objectives and limits
+    /// reading proximities see. Set it before adding them.
+    pub fn set_collision_model(&mut self, model: Arc<CollisionModel>) -> Result<(), ControlError> {
+        if model.nv() != self.model.nv() {
+            return Err(ControlError::InvalidParameter {
+                field: "collision model (inputs)",
+                value: model.nv() as f64,
+                expected: "a collision model of the controller's robot",
+            });
+        }
+        let data = CollisionData::new(&model, self.collision_reach());
+        self.collision = Some((model, data));
+        Ok(())
+    }
+
+    /// The collision model, if any.
+    pub fn collision_model(&self) -> Option<&Arc<CollisionModel>> {
+        self.collision.as_ref().map(|(model, _)| model)
+    }
+
+    /// The largest distance any objective or limit reads proximities at.
+    fn collision_reach(&self) -> f64 {
+        let objectives = self
+            .objectives
+            .iter()
+            .map(|o| o.objective.collision_reach());
+        let limits = self.limits.iter().map(|l| l.limit.collision_reach());
+        objectives.chain(limits).flatten().fold(0.0, f64::max)
+    }
+
+    /// Makes the collision data look as far as the objectives and limits need, or refuses a
+    /// reader of proximities when there is no collision model.
+    fn require_collision(&mut self, who: &str, reach: Option<f64>) -> Result<(), ControlError> {
+        let Some(reach) = reach else { return Ok(()) };
+        match &mut self.collision {
+            None => Err(ControlError::MissingCollisionModel { who: who.into() }),
+            Some((model, data)) => {
+                if reach > data.reach() {
+                    *data = CollisionData::new(model, reach);
+                }
+                Ok(())
+            }
+        }
     }
 
     /// Adds an objective with weight `H_i`.
@@ -115,21 +163,28 @@ impl TrackingController {
                 expected: "it must be finite",
             });
         }
+        self.require_collision(objective.name(), objective.collision_reach())?;
         self.objectives
             .push(WeightedObjective { weight, objective });
         Ok(())
     }
 
-    /// Adds a constraint (rows `G v <= h`; the QP enforces them, the closed form reports them).
-    /// The problem grows by its `max_rows()` rows here, once.
-    pub fn add_constraint(&mut self, constraint: Box<dyn Constraint>) {
-        let (rows, nv) = (constraint.max_rows(), self.model.nv());
-        self.constraints.push(ConstraintBlock {
-            constraint,
-            rows: DMatrix::zeros(rows, nv),
-            bounds: DVector::zeros(rows),
-        });
-        let total = self.constraints.iter().map(|c| c.bounds.len()).sum();
+    /// Adds a limit (a box the QP enforces, and/or rows; the closed form reports what it
+    /// breaks). The problem grows by its `rows()` rows here, once.
+    pub fn add_limit(&mut self, limit: Box<dyn Limit>) -> Result<(), ControlError> {
+        self.require_collision(limit.name(), limit.collision_reach())?;
+        let block = LimitBlock {
+            rows: DMatrix::zeros(limit.rows(), self.model.nv()),
+            bounds: DVector::zeros(limit.rows()),
+            limit,
+        };
+        self.limits.push(block);
+        self.resize_rows();
+        Ok(())
+    }
+
+    fn resize_rows(&mut self) {
+        let total = self.limits.iter().map(|l| l.bounds.len()).sum();
         self.problem.set_constraint_rows(total);
     }
 
@@ -159,14 +214,8 @@ impl TrackingController {
     /// Sets the gain `g` in (0, 1] that turns position limits into velocity bounds over one
     /// period: `lo_i = max(-vmax_i, g (qmin_i - q_i) / T0)`, `hi_i` likewise.
     pub fn set_position_limit_gain(&mut self, gain: f64) -> Result<(), ControlError> {
-        if !(gain > 0.0 && gain <= 1.0) {
-            return Err(ControlError::InvalidParameter {
-                field: "position limit gain g",
-                value: gain,
-                expected: "it must lie in (0, 1]",
-            });
-        }
-        self.bounds.position_gain = gain;
+        let limit = PositionLimit::new(gain)?;
+        self.limits[POSITION_LIMIT].limit = Box::new(limit);
         Ok(())
     }
 
@@ -180,14 +229,18 @@ impl TrackingController {
                 expected: "one limit per input",
             });
         }
-        if let Some(&a) = limits.iter().find(|a| a.is_nan() || **a <= 0.0) {
-            return Err(ControlError::InvalidParameter {
-                field: "acceleration limit",
-                value: a,
-                expected: "limits must be positive (or inf)",
-            });
+        let block = LimitBlock {
+            limit: Box::new(AccelerationLimit::new(limits)?),
+            rows: DMatrix::zeros(0, self.model.nv()),
+            bounds: DVector::zeros(0),
+        };
+        let slot = POSITION_LIMIT + 1;
+        if self.has_acceleration_limit {
+            self.limits[slot] = block;
+        } else {
+            self.limits.insert(slot, block);
+            self.has_acceleration_limit = true;
         }
-        self.bounds.acceleration = Some(DVector::from_column_slice(limits));
         Ok(())
     }
 
@@ -231,137 +284,8 @@ impl TrackingController {
         &self.problem
     }
 
-    /// One control step at coordinates `q`; `measured` is the measured tool pose `h(k)`, or
-    /// `None` to use forward kinematics of `q`.
-    pub fn step(
-        &mut self,
-        q: &[f64],
-        measured: Option<&Isometry3<f64>>,
-        desired_now: &Isometry3<f64>,
-        desired_next: &Isometry3<f64>,
-    ) -> Result<StepOutcome, ControlError> {
-        let model = self.model.as_ref();
-        model.compute(q, &mut self.data)?;
-        let actual = *measured.unwrap_or(self.data.tool());
-        let rows = self.task.rows();
-
-        // b = (h_d(k+1) - W (h_d(k) - h(k)) - h(k)) / T0, and the task rows of J.
-        let b = self
-            .task
-            .task_velocity(&actual, desired_now, desired_next, self.period);
-        self.problem.task_velocity.copy_from(&b.rows(0, rows));
-        self.problem
-            .jacobian
-            .copy_from(&self.data.jacobian().rows(0, rows));
-
-        // v0 = sum_i H_i objective_i(q)
-        self.problem.preferred.fill(0.0);
-        let ctx = ObjectiveContext {
-            model,
-            q,
-            kinematics: &self.data,
-            period: self.period,
-            task_rows: rows,
-        };
-        for entry in &mut self.objectives {
-            self.objective_velocity.fill(0.0);
-            entry
-                .objective
-                .preferred_velocity(&ctx, &mut self.objective_velocity)?;
-            // A NaN here would pass through the closed form into the command unnoticed.
-            if let Some(i) = (0..self.objective_velocity.len())
-                .find(|&i| !(entry.weight * self.objective_velocity[i]).is_finite())
-            {
-                return Err(ObjectiveError::NonFinite {
-                    objective: entry.objective.name().to_string(),
-                    field: format!(
-                        "preferred velocity v0 of input `{}`",
-                        model.input_names()[i]
-                    ),
-                    value: entry.weight * self.objective_velocity[i],
-                }
-                .into());
-            }
-            self.problem
-                .preferred
-                .axpy(entry.weight, &self.objective_velocity, 1.0);
-        }
-
-        let mut offset = 0;
-        for block in &mut self.constraints {
-            block
-                .constraint
-                .write_rows(&ctx, &mut block.rows, &mut block.bounds)?;
-            let rows = block.bounds.len();
-            self.problem
-                .constraint_matrix
-                .rows_mut(offset, rows)
-                .copy_from(&block.rows);
-            self.problem
-                .constraint_bound
-                .rows_mut(offset, rows)
-                .copy_from(&block.bounds);
-            offset += rows;
-        }
-
-        // The previous command is still in `self.command`: acceleration bounds start from it.
-        self.bounds.write(
-            model,
-            q,
-            &self.command,
-            self.period,
-            &mut self.problem.lower,
-            &mut self.problem.upper,
-        );
-        let (report, failure) = match self.solver.solve(&self.problem, &mut self.command) {
-            Ok(report) => (report, None),
-            Err(failure) if failure.is_solver_failure() => {
-                let (status, iterations) = match failure {
-                    SolverError::QpFailed { status, iterations } => (status, iterations),
-                    _ => (QpFailure::NumericalError, 0),
-                };
-                // Safe command: the closed form scaled into the bounds, or a stop (zero, held
-                // inside the bounds) when even the closed form overflows.
-                let mut report = match self.fallback.solve(&self.problem, &mut self.command) {
-                    Ok(report) => report,
-                    Err(SolverError::Overflow { .. }) => {
-                        self.command.fill(0.0);
-                        stop_report()
-                    }
-                    Err(invalid) => return Err(invalid.into()),
-                };
-                scale_into_bounds(&mut self.command, &self.problem);
-                // The command sent is inside the bounds; only rows may still be broken.
-                report.bound_violations = 0;
-                report.worst_bound_violation = 0.0;
-                report.status = SolveStatus::Fallback;
-                report.closed_form = false;
-                report.iterations = iterations;
-                (report, Some(status))
-            }
-            Err(other) => return Err(other.into()),
-        };
-        Ok(StepOutcome {
-            report,
-            error: self.task.error(desired_now, &actual),
-            failure,
-        })
-    }
-}
-
-/// The report of a stop command sent because no solver could compute a finite one.
-fn stop_report() -> SolveReport {
-    SolveReport {
-        status: SolveStatus::Fallback,
-        iterations: 0,
-        closed_form: false,
-        damping: 0.0,
-        min_eigenvalue: f64::NAN,
-        residual_norm: f64::INFINITY,
-        slack_norm: 0.0,
-        bound_violations: 0,
-        worst_bound_violation: 0.0,
-        row_violations: 0,
-        worst_row_violation: 0.0,
+    /// The proximities of the last step, when there is a collision model.
+    pub fn collision_data(&self) -> Option<&CollisionData> {
+        self.collision.as_ref().map(|(_, data)| data)
     }
 }

@@ -96,6 +96,15 @@ pub enum ControlError {
         /// What is expected.
         expected: &'static str,
     },
+    /// An objective or limit reads collision proximities, and the controller has no collision
+    /// model.
+    #[error(
+        "`{who}` reads collision proximities: give the controller a collision model first (set_collision_model; in a scenario, [[obstacles]])"
+    )]
+    MissingCollisionModel {
+        /// The objective or limit.
+        who: String,
+    },
     /// A pose task was given a trajectory without orientation.
     #[error("a pose task needs a trajectory with orientation (roll, pitch, yaw)")]
     MissingOrientation,

@@ -12,22 +12,23 @@
 
 #![warn(missing_docs)]
 
-mod bounds;
 mod controller;
 mod error;
 mod expression;
+mod fallback;
 mod faults;
 mod log;
 mod metrics;
 mod plant;
 mod simulation;
+mod step;
 mod task;
 mod trajectory;
 
-pub use bounds::{StepBounds, scale_into_bounds};
-pub use controller::{StepOutcome, TrackingController};
+pub use controller::TrackingController;
 pub use error::ControlError;
 pub use expression::{TimeExpression, evaluate_constant};
+pub use fallback::{Fallback, scale_into_bounds};
 pub use faults::{FaultInjector, Faults};
 pub use log::{ExtraColumns, SimulationLog, StepRecord};
 pub use metrics::{
@@ -36,5 +37,6 @@ pub use metrics::{
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
+pub use step::StepOutput;
 pub use task::{Task, TaskKind};
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};

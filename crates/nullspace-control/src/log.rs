@@ -2,10 +2,11 @@
 
 use std::io::{self, Write};
 
-use nalgebra::{DVector, Isometry3};
+use nalgebra::{DVector, Isometry3, Vector6};
 use nullspace_kinematics::KinematicModel;
 
-use crate::{Faults, StepOutcome, TaskKind};
+use crate::{Faults, TaskKind};
+use nullspace_solvers::SolveReport;
 
 /// The optional columns of a log, present when an actuator model or faults make them differ
 /// from the standard ones.
@@ -89,14 +90,19 @@ pub struct StepRecord<'a> {
     pub actual: &'a Isometry3<f64>,
     /// Desired pose `h_d(k)`.
     pub desired: &'a Isometry3<f64>,
-    /// What the controller reported.
-    pub outcome: &'a StepOutcome,
+    /// The solver's report.
+    pub report: &'a SolveReport,
+    /// The task error `e(k)`, position then orientation (zero rows beyond the task's).
+    pub error: &'a Vector6<f64>,
+    /// Whether the command was the controller's fallback.
+    pub fallback: bool,
     /// Manipulability of the task rows at `q(k)`.
     pub manipulability: f64,
     /// Clearance to obstacles at `q(k)`, when obstacles are monitored.
     pub clearance: Option<f64>,
-    /// Wall time of the control step in microseconds.
-    pub solve_us: f64,
+    /// Wall time of the whole control step in microseconds (kinematics, law, objectives,
+    /// limits, solver: the `solve_us` column).
+    pub step_us: f64,
 }
 
 impl SimulationLog {
@@ -180,18 +186,18 @@ impl SimulationLog {
 
     /// Appends one row: coordinates `q(k)`, command `v(k)` and the step's other facts.
     pub fn push(&mut self, q: &[f64], v: &DVector<f64>, record: &StepRecord<'_>) {
-        let report = &record.outcome.report;
+        let report = record.report;
         self.time.push(record.t);
         self.q.extend_from_slice(q);
         self.v.extend_from_slice(v.as_slice());
         self.h.push(record.actual.translation.vector.into());
         self.hd.push(record.desired.translation.vector.into());
-        self.error.push(record.outcome.error.into());
+        self.error.push((*record.error).into());
         self.manipulability.push(record.manipulability);
         if let Some(clearance) = record.clearance {
             self.clearance.push(clearance);
         }
-        self.solve_us.push(record.solve_us);
+        self.solve_us.push(record.step_us);
         self.closed_form.push(report.closed_form);
         self.damping.push(report.damping);
         self.solver_bound_violations
@@ -199,7 +205,7 @@ impl SimulationLog {
         self.solver_row_violations
             .push(report.row_violations as u32);
         self.slack.push(report.slack_norm);
-        self.fallback.push(record.outcome.failure.is_some());
+        self.fallback.push(record.fallback);
     }
 
     /// Number of rows.

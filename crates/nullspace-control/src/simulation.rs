@@ -3,9 +3,9 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use nalgebra::DMatrix;
-use nullspace_kinematics::KinematicsData;
-use nullspace_objectives::{CollisionScene, Proximity};
+use nalgebra::{DMatrix, Vector6};
+use nullspace_kinematics::{Configuration, KinematicsData};
+use nullspace_objectives::{CollisionData, CollisionModel};
 use nullspace_solvers::Manipulability;
 
 use crate::log::{ExtraColumns, StepRecord};
@@ -32,7 +32,7 @@ pub struct Simulation {
     actuator: Actuator,
     steps: usize,
     manipulability: Manipulability,
-    scene: Option<(Arc<CollisionScene>, Vec<Proximity>)>,
+    scene: Option<(Arc<CollisionModel>, CollisionData, KinematicsData)>,
     faults: Option<FaultHarness>,
 }
 
@@ -142,10 +142,14 @@ impl Simulation {
         Ok(())
     }
 
-    /// Logs the clearance between the robot bodies and the obstacles of `scene` at every step.
-    pub fn monitor_clearance(&mut self, scene: Arc<CollisionScene>) {
-        let capacity = scene.pairs();
-        self.scene = Some((scene, Vec::with_capacity(capacity)));
+    /// Logs the clearance between the robot bodies and the obstacles of `model` at every step.
+    ///
+    /// The monitor has collision data of its own, looking [`CLEARANCE_HORIZON`] out: the
+    /// controller's queries look only as far as its objectives and limits need.
+    pub fn monitor_clearance(&mut self, model: Arc<CollisionModel>) {
+        let data = CollisionData::new(&model, CLEARANCE_HORIZON);
+        let kinematics = self.controller.model().new_data();
+        self.scene = Some((model, data, kinematics));
     }
 
     /// Number of control periods.
@@ -212,52 +216,58 @@ impl Simulation {
             let desired_now = desired_next;
             desired_next = trajectory.sample((k + 1) as f64 * period)?;
             // The design plant's own output is its true h; the others are measured by FK.
-            let output = plant.measured_output().copied();
+            let plant_output = plant.measured_output().copied();
             let (seen_q, measured) = match faults.as_mut() {
-                None => (plant.state(), output),
+                None => (plant.state(), plant_output),
                 Some(h) => {
                     let measured = h
                         .injector
-                        .measure(model.as_ref(), plant.state(), output.as_ref())?
+                        .measure(model.as_ref(), plant.state(), plant_output.as_ref())?
                         .copied();
                     (h.injector.measured_q(), measured)
                 }
             };
             let started = Instant::now();
-            let mut outcome =
+            let stepped =
                 controller.step(seen_q, measured.as_ref(), &desired_now, &desired_next)?;
-            let elapsed_us = started.elapsed().as_secs_f64() * 1e6;
+            let step_us = started.elapsed().as_secs_f64() * 1e6;
+            let (report, fallback) = (stepped.report, stepped.fallback.is_some());
+            let mut error = Vector6::zeros();
+            error.rows_mut(0, rows).copy_from_slice(stepped.error);
             let seen_h = measured.unwrap_or(*controller.kinematics().tool());
             log.push_measured(seen_q, &seen_h, plant_time);
             // The log holds the motion: with faults it is no longer what the controller saw.
-            let (actual, kinematics, jacobian) = match faults.as_mut() {
-                None => (
-                    seen_h,
-                    controller.kinematics(),
-                    &controller.problem().jacobian,
-                ),
+            let (actual, jacobian) = match faults.as_mut() {
+                None => (seen_h, &controller.problem().jacobian),
                 Some(h) => {
                     model.compute(plant.state(), &mut h.truth)?;
                     h.truth_jacobian
                         .copy_from(&h.truth.jacobian().rows(0, rows));
-                    let actual = output.unwrap_or(*h.truth.tool());
-                    outcome.error = controller.task().error(&desired_now, &actual);
-                    (actual, &h.truth, &h.truth_jacobian)
+                    let actual = plant_output.unwrap_or(*h.truth.tool());
+                    error = controller.task().error(&desired_now, &actual);
+                    (actual, &h.truth_jacobian)
                 }
             };
-            // A metric of the run, not part of the control step: computed outside its timing.
+            // Metrics of the run, not part of the control step: computed outside its timing.
             let manipulability = manipulability.compute(jacobian);
-            let clearance = scene.as_mut().and_then(|(scene, scratch)| {
-                scene.clearance(kinematics, plant.state(), CLEARANCE_HORIZON, scratch)
-            });
+            let clearance = match scene.as_mut() {
+                None => None,
+                Some((collision, data, monitor)) => {
+                    let config = Configuration::compute(model.as_ref(), plant.state(), monitor)?;
+                    data.update(collision, &config);
+                    data.clearance(collision)
+                }
+            };
             let record = StepRecord {
                 clearance,
                 t,
                 actual: &actual,
                 desired: &desired_now,
-                outcome: &outcome,
+                report: &report,
+                error: &error,
+                fallback,
                 manipulability,
-                solve_us: elapsed_us,
+                step_us,
             };
             log.push(plant.state(), controller.command(), &record);
             let mut dropped = false;

@@ -9,7 +9,7 @@ use nullspace_control::{
 };
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_objectives::{
-    BodyRepulsion, CollisionScene, Distances, JointLimitAvoidance, ManipulabilityGradient,
+    BodyRepulsion, CollisionModel, Distances, JointLimitAvoidance, ManipulabilityGradient,
     Objective, Obstacle, PlatformAvoidance, Posture,
 };
 use nullspace_solvers::PseudoInverse;
@@ -19,11 +19,16 @@ const AKASHA: &str = concat!(
     "/../../robots/akasha/robot.toml"
 );
 
-fn run(robot: &Arc<Robot>, objective: Option<Box<dyn Objective>>) -> SimulationLog {
+fn run(
+    robot: &Arc<Robot>,
+    collision: &Arc<CollisionModel>,
+    objective: Option<Box<dyn Objective>>,
+) -> SimulationLog {
     let model: Arc<dyn KinematicModel> = robot.clone();
     let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
     let mut controller =
         TrackingController::new(model, task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+    controller.set_collision_model(collision.clone()).unwrap();
     if let Some(objective) = objective {
         controller.add_objective(1.0, objective).unwrap();
     }
@@ -48,12 +53,12 @@ fn objectives_leave_the_task_error_unchanged() {
         Obstacle::vertical_cylinder("first", 1.5, -0.9, 0.1, 0.15),
         Obstacle::vertical_cylinder("second", 3.0, -1.1, 0.1, 0.15),
     ];
-    let scene = Arc::new(CollisionScene::new(robot.clone(), obstacles).unwrap());
+    let scene = Arc::new(CollisionModel::new(robot.as_ref(), obstacles).unwrap());
     let distances = Distances {
         influence: 2.5,
         safety: 0.05,
     };
-    let reference = run(&robot, None);
+    let reference = run(&robot, &scene, None);
     let objectives: Vec<(&str, Box<dyn Objective>)> = vec![
         (
             "posture",
@@ -75,15 +80,15 @@ fn objectives_leave_the_task_error_unchanged() {
         ),
         (
             "platform-avoidance",
-            Box::new(PlatformAvoidance::new(scene.clone(), distances, 0.2, 8.0).unwrap()),
+            Box::new(PlatformAvoidance::new(robot.as_ref(), &scene, distances, 0.2, 8.0).unwrap()),
         ),
         (
             "body-repulsion",
-            Box::new(BodyRepulsion::new(scene.clone(), distances, 1.0).unwrap()),
+            Box::new(BodyRepulsion::new(&scene, distances, 1.0).unwrap()),
         ),
     ];
     for (name, objective) in objectives {
-        let log = run(&robot, Some(objective));
+        let log = run(&robot, &scene, Some(objective));
         let moved = (0..log.rows())
             .map(|k| {
                 (0..6)
@@ -117,7 +122,7 @@ impl Objective for Broken {
 
     fn preferred_velocity(
         &mut self,
-        _ctx: &nullspace_objectives::ObjectiveContext<'_>,
+        _ctx: &nullspace_objectives::StepContext<'_>,
         out: &mut nalgebra::DVector<f64>,
     ) -> Result<(), nullspace_objectives::ObjectiveError> {
         out[3] = self.0;

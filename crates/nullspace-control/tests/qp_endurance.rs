@@ -54,7 +54,7 @@ fn a_reused_qp_solves_a_million_times_without_max_time_or_fallback() {
         let outcome = controller
             .step(&q, None, &target(t), &target(t + 0.1))
             .unwrap();
-        if let Some(status) = outcome.failure {
+        if let Some(status) = outcome.fallback {
             failures.push((k, status, outcome.report.iterations));
         }
         assert!(!outcome.report.closed_form, "solve {k} took the fast path");

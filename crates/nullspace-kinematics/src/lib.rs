@@ -30,7 +30,7 @@ pub use geometry::{CollisionShape, Primitive, ShapeSource};
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
 };
-pub use model::{KinematicModel, KinematicsData, Limits};
+pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
 pub use urdf::{MAX_XML_DEPTH, UrdfDocument};
 

@@ -1,8 +1,8 @@
 //! The trait every robot model implements, its per-step buffers and its limits.
 
-use nalgebra::{DVector, Isometry3, Matrix6xX};
+use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
-use crate::{BaseKind, KinematicsError};
+use crate::{BaseKind, CollisionShape, KinematicsError};
 
 /// Position limits per coordinate and velocity limits per input.
 ///
@@ -71,6 +71,74 @@ impl KinematicsData {
     pub fn jacobian(&self) -> &Matrix6xX<f64> {
         &self.jacobian
     }
+
+    /// Sets the tool pose: for models implemented outside this crate.
+    pub fn set_tool(&mut self, tool: Isometry3<f64>) {
+        self.tool = tool;
+    }
+
+    /// Sets the base pose: for models implemented outside this crate.
+    pub fn set_base(&mut self, base: Isometry3<f64>) {
+        self.base = base;
+    }
+
+    /// The joint frames, to be written by a model's [`KinematicModel::compute`].
+    pub fn joint_frames_mut(&mut self) -> &mut [Isometry3<f64>] {
+        &mut self.joint_frames
+    }
+
+    /// The tool Jacobian, to be written by a model's [`KinematicModel::compute`].
+    pub fn jacobian_mut(&mut self) -> &mut Matrix6xX<f64> {
+        &mut self.jacobian
+    }
+}
+
+/// A configuration `q` together with its model and the kinematics computed at it: what an
+/// objective, a limit or a task reads in one control step (pink's `Configuration`).
+///
+/// It can only be made by computing the kinematics at `q` ([`Configuration::compute`]), so
+/// that `data` and `q` never travel as an unchecked pair.
+///
+/// ```
+/// use nullspace_kinematics::{AkashaModel, Configuration, KinematicModel};
+/// let model = AkashaModel::default();
+/// let mut data = model.new_data();
+/// let q = [0.0; 6];
+/// let config = Configuration::compute(&model, &q, &mut data).unwrap();
+/// assert!((config.data().tool().translation.x - 0.6).abs() < 1e-12);
+/// ```
+#[derive(Clone, Copy)]
+pub struct Configuration<'a> {
+    model: &'a dyn KinematicModel,
+    q: &'a [f64],
+    data: &'a KinematicsData,
+}
+
+impl<'a> Configuration<'a> {
+    /// Computes the kinematics of `model` at `q` into `data` and ties the three together.
+    pub fn compute(
+        model: &'a dyn KinematicModel,
+        q: &'a [f64],
+        data: &'a mut KinematicsData,
+    ) -> Result<Self, KinematicsError> {
+        model.compute(q, data)?;
+        Ok(Configuration { model, q, data })
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &'a dyn KinematicModel {
+        self.model
+    }
+
+    /// The coordinates `q`.
+    pub fn q(&self) -> &'a [f64] {
+        self.q
+    }
+
+    /// Forward kinematics and the tool Jacobian at `q`.
+    pub fn data(&self) -> &'a KinematicsData {
+        self.data
+    }
 }
 
 /// A robot's kinematics: coordinates `q`, inputs `v`, forward kinematics and the Jacobian.
@@ -105,6 +173,39 @@ pub trait KinematicModel: Send + Sync {
     ///
     /// Fails only on a wrong length or a non-finite entry of `q` (or buffers of another model).
     fn compute(&self, q: &[f64], data: &mut KinematicsData) -> Result<(), KinematicsError>;
+
+    /// Collision shapes on the model's links ([`CollisionShape::link`] indexes the links of
+    /// [`KinematicModel::link_pose`]); none by default.
+    fn collision_shapes(&self) -> &[CollisionShape] {
+        &[]
+    }
+
+    /// World pose of link `link` at `q`, from `data` computed at `q`; `None` for a model that
+    /// exposes no links (collision geometry then needs none).
+    fn link_pose(&self, data: &KinematicsData, q: &[f64], link: usize) -> Option<Isometry3<f64>> {
+        let _ = (data, q, link);
+        None
+    }
+
+    /// Writes the 6 x nv Jacobian of the world point `point` rigidly attached to link `link`
+    /// into `out`; returns `false` for a model that exposes no links.
+    fn link_point_jacobian(
+        &self,
+        data: &KinematicsData,
+        q: &[f64],
+        link: usize,
+        point: &Vector3<f64>,
+        out: &mut Matrix6xX<f64>,
+    ) -> bool {
+        let _ = (data, q, link, point, out);
+        false
+    }
+
+    /// Whether link `link` moves with the mobile base only (a platform link).
+    fn link_on_platform(&self, link: usize) -> bool {
+        let _ = link;
+        false
+    }
 
     /// Number of coordinates.
     fn nq(&self) -> usize {

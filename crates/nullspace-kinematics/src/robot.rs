@@ -383,6 +383,36 @@ impl KinematicModel for Robot {
         KinematicsData::new(self.chain.joints.len(), self.inputs.len())
     }
 
+    fn collision_shapes(&self) -> &[CollisionShape] {
+        &self.collision
+    }
+
+    fn link_pose(&self, data: &KinematicsData, q: &[f64], link: usize) -> Option<Isometry3<f64>> {
+        (link < self.chain.links.len()).then(|| Robot::link_pose(self, data, q, link))
+    }
+
+    fn link_point_jacobian(
+        &self,
+        data: &KinematicsData,
+        q: &[f64],
+        link: usize,
+        point: &Vector3<f64>,
+        out: &mut Matrix6xX<f64>,
+    ) -> bool {
+        let Some(chain_link) = self.chain.links.get(link) else {
+            return false;
+        };
+        self.point_jacobian(data, q, chain_link.joint, point, out);
+        true
+    }
+
+    fn link_on_platform(&self, link: usize) -> bool {
+        self.chain
+            .links
+            .get(link)
+            .is_some_and(|l| l.joint.is_none())
+    }
+
     fn compute(&self, q: &[f64], data: &mut KinematicsData) -> Result<(), KinematicsError> {
         check_state(self, q, data)?;
         crate::model::check_len(

@@ -1,44 +1,32 @@
-//! Secondary objectives for nullspace: preferred input velocities `v0` that the controller
-//! serves in the null space of the task (the paper's homogeneous solution).
+//! Secondary objectives and limits for nullspace.
 //!
-//! Each objective is one small type implementing [`Objective`]; the controller sums their
-//! outputs with scalar weights, `v0 = sum_i H_i objective_i(q)`.
+//! * Objectives (`objectives/`, one file each) write preferred input velocities `v0` that the
+//!   controller serves in the null space of the task (the paper's homogeneous solution); it
+//!   sums them with scalar weights, `v0 = sum_i H_i objective_i(q)`. Trait [`Objective`].
+//! * Limits (`limits/`, one file each) are everything the QP enforces: a box `lo <= v <= hi`
+//!   and/or rows `G v <= h`. Trait [`Limit`].
+//! * Both read one [`StepContext`]; collision geometry is a shared [`CollisionModel`] with
+//!   per-controller [`CollisionData`] (`collision/`).
 
 #![warn(missing_docs)]
 
 mod collision;
-mod constraint;
-mod joint_limits;
-mod manipulability;
-mod platform;
-mod posture;
-mod repulsion;
+mod context;
+pub mod limits;
+mod objectives;
 
-pub use collision::{Body, CollisionScene, Obstacle, ObstacleShape, Proximity};
-pub use constraint::{CollisionDamper, Constraint};
-pub use joint_limits::JointLimitAvoidance;
-pub use manipulability::ManipulabilityGradient;
-pub use platform::PlatformAvoidance;
-pub use posture::{Posture, PostureTarget};
-pub use repulsion::{BodyRepulsion, Distances};
+pub use collision::{
+    Body, CollisionData, CollisionModel, CollisionView, Obstacle, ObstacleShape, Proximity,
+};
+pub use context::StepContext;
+pub use limits::{AccelerationLimit, CollisionDamper, Limit, PositionLimit, VelocityLimit};
+pub use objectives::{
+    BodyRepulsion, Distances, JointLimitAvoidance, ManipulabilityGradient, PlatformAvoidance,
+    Posture, PostureTarget,
+};
 
 use nalgebra::DVector;
-use nullspace_kinematics::{KinematicModel, KinematicsData, KinematicsError};
-
-/// What an objective may read: the model, the configuration and this step's kinematics.
-#[derive(Clone, Copy)]
-pub struct ObjectiveContext<'a> {
-    /// The robot model.
-    pub model: &'a dyn KinematicModel,
-    /// Coordinates `q` at this step.
-    pub q: &'a [f64],
-    /// Forward kinematics and Jacobian at `q`, already computed.
-    pub kinematics: &'a KinematicsData,
-    /// Control period `T0` in seconds.
-    pub period: f64,
-    /// Rows of the task (3: position, 6: pose); the Jacobian's first `task_rows` rows.
-    pub task_rows: usize,
-}
+use nullspace_kinematics::KinematicsError;
 
 /// Why an objective could not be built or evaluated.
 #[derive(Debug, thiserror::Error)]
@@ -110,10 +98,15 @@ pub trait Objective: Send {
     /// A short name for logs.
     fn name(&self) -> &str;
 
+    /// How far (m) this objective needs collision proximities, if it reads them.
+    fn collision_reach(&self) -> Option<f64> {
+        None
+    }
+
     /// Writes the preferred velocity of this objective at the state in `ctx`.
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError>;
 }

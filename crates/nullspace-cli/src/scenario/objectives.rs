@@ -5,7 +5,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use nullspace_control::TrackingController;
 use nullspace_objectives::{
-    BodyRepulsion, CollisionDamper, CollisionScene, Distances, JointLimitAvoidance,
+    BodyRepulsion, CollisionDamper, CollisionModel, Distances, JointLimitAvoidance,
     ManipulabilityGradient, Objective, Obstacle, ObstacleShape, PlatformAvoidance, Posture,
 };
 
@@ -69,14 +69,18 @@ impl Scenario {
     pub(super) fn add_objectives(
         &self,
         controller: &mut TrackingController,
-    ) -> Result<Option<Arc<CollisionScene>>, CliError> {
+    ) -> Result<Option<Arc<CollisionModel>>, CliError> {
         let path = self.path.as_path();
         let needs_scene = !self.spec.obstacles.is_empty() || self.spec.collision.enabled;
         let scene = if needs_scene {
-            Some(Arc::new(
-                CollisionScene::new(self.robot.clone(), self.obstacles())
+            let model = Arc::new(
+                CollisionModel::new(self.robot.as_ref(), self.obstacles())
                     .map_err(|e| CliError::field(path, "obstacles", e))?,
-            ))
+            );
+            controller
+                .set_collision_model(model.clone())
+                .map_err(|e| CliError::field(path, "obstacles", e))?;
+            Some(model)
         } else {
             None
         };
@@ -138,7 +142,8 @@ impl Scenario {
                         safety: *safety_distance,
                     };
                     let objective = PlatformAvoidance::new(
-                        scene_for(&field)?,
+                        self.robot.as_ref(),
+                        scene_for(&field)?.as_ref(),
                         distances,
                         *linear_gain,
                         *angular_gain,
@@ -159,7 +164,7 @@ impl Scenario {
                     (
                         *weight,
                         Box::new(
-                            BodyRepulsion::new(scene_for(&field)?, distances, *gain)
+                            BodyRepulsion::new(scene_for(&field)?.as_ref(), distances, *gain)
                                 .map_err(named)?,
                         ),
                     )
@@ -176,9 +181,12 @@ impl Scenario {
                 influence: collision.influence_distance,
                 safety: collision.safety_distance,
             };
-            let damper = CollisionDamper::new(scene_for("collision")?, distances, collision.gain)
+            let damper =
+                CollisionDamper::new(scene_for("collision")?.as_ref(), distances, collision.gain)
+                    .map_err(|e| CliError::field(path, "collision", e))?;
+            controller
+                .add_limit(Box::new(damper))
                 .map_err(|e| CliError::field(path, "collision", e))?;
-            controller.add_constraint(Box::new(damper));
         }
         Ok(scene)
     }

@@ -1,12 +1,10 @@
 //! Obstacle avoidance by the platform, in the paper's form `v0 = [u_obs, w_obs, 0, ...]`.
 
-use std::sync::Arc;
-
 use nalgebra::DVector;
 use nullspace_kinematics::{BaseKind, KinematicModel};
 
-use crate::repulsion::Distances;
-use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximity};
+use super::Distances;
+use crate::{CollisionModel, Objective, ObjectiveError, StepContext};
 
 /// The platform backs off from and turns away from nearby obstacles.
 ///
@@ -27,17 +25,17 @@ use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximi
 /// ahead and fades for obstacles behind; everything fades to zero, with zero slope, at `d_i`.
 /// An omnidirectional base also gets the sideways part `vy_obs = -k_u * rho * side`.
 pub struct PlatformAvoidance {
-    scene: Arc<CollisionScene>,
     distances: Distances,
     linear_gain: f64,
     angular_gain: f64,
-    proximities: Vec<Proximity>,
 }
 
 impl PlatformAvoidance {
-    /// Platform avoidance over `scene` with gains `k_u` (m/s) and `k_w` (rad/s).
+    /// Platform avoidance of `robot` among the obstacles of `collision`, with gains `k_u` (m/s)
+    /// and `k_w` (rad/s).
     pub fn new(
-        scene: Arc<CollisionScene>,
+        robot: &dyn KinematicModel,
+        collision: &CollisionModel,
         distances: Distances,
         linear_gain: f64,
         angular_gain: f64,
@@ -56,17 +54,15 @@ impl PlatformAvoidance {
             objective: "platform-avoidance".into(),
             message: message.into(),
         };
-        if scene.robot().base_kind() == BaseKind::Fixed {
+        if robot.base_kind() == BaseKind::Fixed {
             return Err(unsupported("the robot has a fixed base"));
         }
-        if !scene.bodies().iter().any(|b| b.on_platform) {
+        if !collision.bodies().iter().any(|b| b.on_platform) {
             return Err(unsupported(
                 "the robot has no platform collision body: add [collision] footprint to its robot.toml",
             ));
         }
         Ok(PlatformAvoidance {
-            proximities: Vec::with_capacity(scene.pairs()),
-            scene,
             distances,
             linear_gain,
             angular_gain,
@@ -79,26 +75,24 @@ impl Objective for PlatformAvoidance {
         "platform-avoidance"
     }
 
+    fn collision_reach(&self) -> Option<f64> {
+        Some(self.distances.influence)
+    }
+
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
-        self.scene.proximities(
-            ctx.kinematics,
-            ctx.q,
-            self.distances.influence,
-            &mut self.proximities,
-        );
-        let base = ctx.kinematics.base();
-        let tool = ctx.kinematics.tool().translation.vector;
-        let heading = ctx.q[2];
+        let collision = ctx.require_collision("platform-avoidance")?;
+        let base = ctx.data().base();
+        let tool = ctx.data().tool().translation.vector;
+        let heading = ctx.q()[2];
         let left = nalgebra::Vector3::new(-heading.sin(), heading.cos(), 0.0);
         let (mut forward, mut sideways, mut turn) = (0.0, 0.0, 0.0);
-        for p in self
-            .proximities
-            .iter()
-            .filter(|p| self.scene.bodies()[p.body].on_platform)
+        for p in collision
+            .within(self.distances.influence)
+            .filter(|p| collision.model.bodies()[p.body].on_platform)
         {
             let rel = p.obstacle_point - base.translation.vector;
             let bearing = rel.y.atan2(rel.x) - heading;
@@ -113,7 +107,7 @@ impl Objective for PlatformAvoidance {
             sideways -= self.linear_gain * rho * side;
             turn -= self.angular_gain * rho * side * 0.5 * (1.0 + cos_b);
         }
-        match ctx.model.base_kind() {
+        match ctx.model().base_kind() {
             BaseKind::Unicycle => {
                 out[0] = forward;
                 out[1] = turn;

@@ -1,12 +1,9 @@
 //! Body repulsion: every robot body near an obstacle is pushed away through the Jacobian of
 //! its closest point, `v0 = sum J_c^T (-n) f(d)`.
 
-use std::sync::Arc;
-
 use nalgebra::{DVector, Matrix6xX};
-use nullspace_kinematics::KinematicModel;
 
-use crate::{CollisionScene, Objective, ObjectiveContext, ObjectiveError, Proximity};
+use crate::{CollisionModel, Objective, ObjectiveError, StepContext};
 
 /// Influence and safety distances of a repulsion or damper, with their check.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,17 +41,15 @@ impl Distances {
 /// from an obstacle gets the velocity `gain * strength(d)` away from it, mapped into inputs by
 /// the transpose of its point Jacobian: `v0 += gain * strength(d) * J_c^T (-n)`.
 pub struct BodyRepulsion {
-    scene: Arc<CollisionScene>,
     distances: Distances,
     gain: f64,
-    proximities: Vec<Proximity>,
     jacobian: Matrix6xX<f64>,
 }
 
 impl BodyRepulsion {
-    /// A repulsion over `scene` with `gain` (m/s at the safety distance).
+    /// A repulsion of the bodies of `collision` with `gain` (m/s at the safety distance).
     pub fn new(
-        scene: Arc<CollisionScene>,
+        collision: &CollisionModel,
         distances: Distances,
         gain: f64,
     ) -> Result<Self, ObjectiveError> {
@@ -66,11 +61,8 @@ impl BodyRepulsion {
                 value: gain,
             });
         }
-        let nv = scene.robot().input_names().len();
         Ok(BodyRepulsion {
-            proximities: Vec::with_capacity(scene.pairs()),
-            jacobian: Matrix6xX::zeros(nv),
-            scene,
+            jacobian: Matrix6xX::zeros(collision.nv()),
             distances,
             gain,
         })
@@ -82,24 +74,22 @@ impl Objective for BodyRepulsion {
         "body-repulsion"
     }
 
+    fn collision_reach(&self) -> Option<f64> {
+        Some(self.distances.influence)
+    }
+
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
-        self.scene.proximities(
-            ctx.kinematics,
-            ctx.q,
-            self.distances.influence,
-            &mut self.proximities,
-        );
-        for p in &self.proximities {
+        let collision = ctx.require_collision("body-repulsion")?;
+        for p in collision.within(self.distances.influence) {
             // Away from the obstacle: the opposite of its approach rate, scaled by the strength.
             let push = self.gain * self.distances.strength(p.distance);
-            self.scene
-                .approach_rates(ctx.kinematics, ctx.q, p, &mut self.jacobian, |i, rate| {
-                    out[i] -= push * rate
-                });
+            collision.approach_rates(ctx.config(), p, &mut self.jacobian, |i, rate| {
+                out[i] -= push * rate
+            });
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 use nalgebra::DVector;
 use nullspace_kinematics::KinematicModel;
 
-use crate::{Objective, ObjectiveContext, ObjectiveError};
+use crate::{Objective, ObjectiveError, StepContext};
 
 /// One coordinate's goal and gain.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,15 +23,15 @@ pub struct PostureTarget {
 /// unicycle can follow (forward speed along the heading, turn rate for `psi`).
 ///
 /// ```
-/// use nullspace_kinematics::{AkashaModel, KinematicModel};
-/// use nullspace_objectives::{Objective, ObjectiveContext, Posture};
+/// use nullspace_kinematics::{AkashaModel, Configuration, KinematicModel};
+/// use nullspace_objectives::{Objective, Posture, StepContext};
 /// use nalgebra::DVector;
 /// let model = AkashaModel::default();
 /// let mut posture = Posture::new(&model, &[("q2", 1.22, 1.0)]).unwrap();
 /// let q = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
 /// let mut data = model.new_data();
-/// model.compute(&q, &mut data).unwrap();
-/// let ctx = ObjectiveContext { model: &model, q: &q, kinematics: &data, period: 0.1, task_rows: 3 };
+/// let previous = DVector::zeros(5);
+/// let ctx = StepContext::new(Configuration::compute(&model, &q, &mut data).unwrap(), 0.1, 3, &previous);
 /// let mut v0 = DVector::zeros(5);
 /// posture.preferred_velocity(&ctx, &mut v0).unwrap();
 /// assert!((v0[3] - 0.22).abs() < 1e-12); // inputs u, w, q1, q2, q3
@@ -100,86 +100,29 @@ impl Objective for Posture {
 
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
         self.error.iter_mut().for_each(|e| *e = 0.0);
         for &(index, target, gain) in &self.targets {
-            let mut difference = target - ctx.q[index];
+            let mut difference = target - ctx.q()[index];
             if Some(index) == self.angle_coordinate {
                 difference = wrap_angle(difference);
             }
             self.error[index] = gain * difference;
         }
-        ctx.model
-            .coordinates_to_inputs(ctx.q, &self.error, out.as_mut_slice())?;
+        ctx.model()
+            .coordinates_to_inputs(ctx.q(), &self.error, out.as_mut_slice())?;
         Ok(())
     }
 }
 
+/// `angle` wrapped to (-pi, pi].
 fn wrap_angle(angle: f64) -> f64 {
     let wrapped = angle.rem_euclid(std::f64::consts::TAU);
     if wrapped > std::f64::consts::PI {
         wrapped - std::f64::consts::TAU
     } else {
         wrapped
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nullspace_kinematics::AkashaModel;
-    use proptest::prelude::*;
-
-    fn evaluate(posture: &mut Posture, model: &AkashaModel, q: &[f64]) -> DVector<f64> {
-        let mut data = model.new_data();
-        model.compute(q, &mut data).unwrap();
-        let ctx = ObjectiveContext {
-            model,
-            q,
-            kinematics: &data,
-            period: 0.1,
-            task_rows: 3,
-        };
-        let mut out = DVector::zeros(model.nv());
-        posture.preferred_velocity(&ctx, &mut out).unwrap();
-        out
-    }
-
-    proptest! {
-        #[test]
-        fn paper_posture_is_h_times_error_on_arm_and_zero_on_base(q in prop::collection::vec(-3.0..3.0f64, 6), h in 0.1..5.0f64) {
-            let model = AkashaModel::default();
-            let mut posture = Posture::new(&model, &[("q1", 0.0, h), ("q2", 1.22, h), ("q3", -1.05, h)]).unwrap();
-            let v0 = evaluate(&mut posture, &model, &q);
-            prop_assert_eq!(v0[0], 0.0);
-            prop_assert_eq!(v0[1], 0.0);
-            prop_assert!((v0[2] - h * (0.0 - q[3])).abs() < 1e-12);
-            prop_assert!((v0[3] - h * (1.22 - q[4])).abs() < 1e-12);
-            prop_assert!((v0[4] - h * (-1.05 - q[5])).abs() < 1e-12);
-        }
-
-        #[test]
-        fn zero_at_goal(q in prop::collection::vec(-3.0..3.0f64, 6)) {
-            let model = AkashaModel::default();
-            let mut posture = Posture::new(&model, &[("x", q[0], 1.0), ("psi", q[2], 2.0), ("q3", q[5], 1.0)]).unwrap();
-            prop_assert!(evaluate(&mut posture, &model, &q).amax() < 1e-15);
-        }
-
-        #[test]
-        fn base_heading_error_turns_the_shorter_way(psi in -3.0..3.0f64, goal in -3.0..3.0f64) {
-            let model = AkashaModel::default();
-            let mut posture = Posture::new(&model, &[("psi", goal, 1.0)]).unwrap();
-            let v0 = evaluate(&mut posture, &model, &[0.0, 0.0, psi, 0.0, 0.0, 0.0]);
-            prop_assert!(v0[1].abs() <= std::f64::consts::PI + 1e-12);
-            prop_assert!(wrap_angle(psi + v0[1] - goal).abs() < 1e-9, "turning by w lands on the goal heading");
-        }
-    }
-
-    #[test]
-    fn unknown_coordinate_is_named() {
-        let err = Posture::new(&AkashaModel::default(), &[("q9", 0.0, 1.0)]).unwrap_err();
-        assert!(err.to_string().contains("no coordinate `q9`"), "{err}");
     }
 }

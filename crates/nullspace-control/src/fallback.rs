@@ -1,78 +1,42 @@
-//! Per-step velocity bounds (docs/design.md section 3) and the safe fallback command.
+//! The safe command when the solver fails, and why it was sent.
 
 use nalgebra::DVector;
-use nullspace_kinematics::KinematicModel;
-use nullspace_solvers::VelocityProblem;
+use nullspace_solvers::{QpFailure, SolveReport, SolveStatus, VelocityProblem};
 
-/// How limits become the bounds `lo <= v(k) <= hi` of one step.
-///
-/// * velocity limits: `|v_i| <= vmax_i`;
-/// * position limits over one period with gain `g` in (0, 1]:
-///   `g (qmin_i - q_i) / T0 <= v_i <= g (qmax_i - q_i) / T0`, so that a straight-line move
-///   over the period cannot leave the range; a joint already outside is pushed back, never
-///   given crossed bounds;
-/// * optional acceleration limits: `|v_i(k) - v_i(k-1)| <= amax_i T0`. Where this band misses
-///   the velocity and position band, the position and velocity limits win (they protect the
-///   robot; the acceleration band only smooths) and the bound nearest the band is used.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepBounds {
-    /// Position-limit gain `g`.
-    pub position_gain: f64,
-    /// Largest `|dv/dt|` per input (`+inf` or `None` for none).
-    pub acceleration: Option<DVector<f64>>,
+/// Why a step's command is the controller's fallback rather than the solver's answer: a
+/// policy of the controller, not something solvers know about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fallback {
+    /// The QP stopped without an answer (Clarabel's status).
+    Qp(QpFailure),
+    /// The answer does not fit in `f64` (the problem's numbers span too many orders of
+    /// magnitude); the fallback closed form overflowed too, so the command is a stop.
+    Overflow,
 }
 
-impl Default for StepBounds {
-    fn default() -> Self {
-        StepBounds {
-            position_gain: 1.0,
-            acceleration: None,
+impl std::fmt::Display for Fallback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Fallback::Qp(status) => write!(f, "QP failed: {status}"),
+            Fallback::Overflow => f.write_str("the command overflows f64"),
         }
     }
 }
 
-impl StepBounds {
-    /// Writes `lo` and `hi` for coordinates `q`, previous command `previous` and period `period`.
-    pub fn write(
-        &self,
-        model: &dyn KinematicModel,
-        q: &[f64],
-        previous: &DVector<f64>,
-        period: f64,
-        lower: &mut DVector<f64>,
-        upper: &mut DVector<f64>,
-    ) {
-        let limits = model.limits();
-        let kind = model.base_kind();
-        let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
-        let g_over_t = self.position_gain / period;
-        for i in 0..model.nv() {
-            let vmax = limits.velocity[i];
-            let (mut lo, mut hi) = (-vmax, vmax);
-            if i >= nvb {
-                let c = nqb + i - nvb;
-                lo = lo
-                    .max(g_over_t * (limits.position_lower[c] - q[c]))
-                    .min(vmax);
-                hi = hi
-                    .min(g_over_t * (limits.position_upper[c] - q[c]))
-                    .max(-vmax);
-            }
-            if let Some(acceleration) = &self.acceleration {
-                let reach = acceleration[i] * period;
-                let (band_lo, band_hi) = (previous[i] - reach, previous[i] + reach);
-                if band_lo <= hi && band_hi >= lo {
-                    lo = lo.max(band_lo);
-                    hi = hi.min(band_hi);
-                } else if band_hi < lo {
-                    hi = lo;
-                } else {
-                    lo = hi;
-                }
-            }
-            lower[i] = lo;
-            upper[i] = hi;
-        }
+/// The report of a stop command sent because no solver could compute a finite one.
+pub(crate) fn stop_report() -> SolveReport {
+    SolveReport {
+        status: SolveStatus::Solved,
+        iterations: 0,
+        closed_form: false,
+        damping: 0.0,
+        min_eigenvalue: f64::NAN,
+        residual_norm: f64::INFINITY,
+        slack_norm: 0.0,
+        bound_violations: 0,
+        worst_bound_violation: 0.0,
+        row_violations: 0,
+        worst_row_violation: 0.0,
     }
 }
 
@@ -120,6 +84,7 @@ pub fn scale_into_bounds(v: &mut DVector<f64>, problem: &VelocityProblem) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DVector;
     use proptest::prelude::*;
 
     proptest! {

@@ -19,7 +19,7 @@
 use nalgebra::{DMatrix, DVector, Vector3};
 use nullspace_solvers::dense;
 
-use crate::{Objective, ObjectiveContext, ObjectiveError};
+use crate::{Objective, ObjectiveError, StepContext};
 
 /// Pushes the arm joints up the manipulability gradient: `v0_j = gain * dw/dq_j`.
 ///
@@ -65,10 +65,10 @@ impl ManipulabilityGradient {
 
     /// Computes `w_mu = sqrt(det(J J^T + mu^2 I))` over the task rows and writes `dw_mu/dq_j`
     /// for the arm joints into `self.gradient` (see [`ManipulabilityGradient::gradient`]).
-    pub fn evaluate(&mut self, ctx: &ObjectiveContext<'_>) -> f64 {
-        let full = ctx.kinematics.jacobian();
+    pub fn evaluate(&mut self, ctx: &StepContext<'_>) -> f64 {
+        let full = ctx.data().jacobian();
         let (m, n) = (ctx.task_rows.min(6), full.ncols());
-        let first_joint = ctx.model.base_kind().input_count();
+        let first_joint = ctx.model().base_kind().input_count();
         if self.jacobian.shape() != (m, n) {
             self.jacobian = DMatrix::zeros(m, n);
             self.derivative = DMatrix::zeros(m, n);
@@ -133,11 +133,11 @@ impl Objective for ManipulabilityGradient {
 
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
         self.evaluate(ctx);
-        let first = ctx.model.base_kind().input_count();
+        let first = ctx.model().base_kind().input_count();
         for (k, g) in self.gradient.iter().enumerate() {
             out[first + k] = self.gain * g;
         }

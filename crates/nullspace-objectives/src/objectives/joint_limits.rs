@@ -2,7 +2,7 @@
 
 use nalgebra::DVector;
 
-use crate::{Objective, ObjectiveContext, ObjectiveError};
+use crate::{Objective, ObjectiveError, StepContext};
 
 /// Pushes each limited arm joint away from the nearer limit.
 ///
@@ -48,18 +48,18 @@ impl Objective for JointLimitAvoidance {
 
     fn preferred_velocity(
         &mut self,
-        ctx: &ObjectiveContext<'_>,
+        ctx: &StepContext<'_>,
         out: &mut DVector<f64>,
     ) -> Result<(), ObjectiveError> {
-        let limits = ctx.model.limits();
-        let kind = ctx.model.base_kind();
+        let limits = ctx.model().limits();
+        let kind = ctx.model().base_kind();
         let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
-        for c in nqb..ctx.model.nq() {
+        for c in nqb..ctx.model().nq() {
             let (lo, hi) = (limits.position_lower[c], limits.position_upper[c]);
             if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
                 continue;
             }
-            let s = (ctx.q[c] - 0.5 * (lo + hi)) / (0.5 * (hi - lo));
+            let s = (ctx.q()[c] - 0.5 * (lo + hi)) / (0.5 * (hi - lo));
             let excess = (s.abs() - self.threshold).max(0.0) / (1.0 - self.threshold);
             out[nvb + c - nqb] = -self.gain * s.signum() * excess * excess;
         }

@@ -1,0 +1,154 @@
+//! One control step (docs/design.md section 3) and what it returns.
+
+use nalgebra::{DVector, Isometry3};
+use nullspace_kinematics::Configuration;
+use nullspace_objectives::{CollisionView, ObjectiveError, StepContext};
+use nullspace_solvers::{RedundancySolver, SolveReport, SolverError};
+
+use crate::fallback::{scale_into_bounds, stop_report};
+use crate::{ControlError, Fallback, TrackingController};
+
+/// What one control step produced.
+#[derive(Debug, Clone, Copy)]
+pub struct StepOutput<'a> {
+    /// The command `v(k)` to send to the drives.
+    pub command: &'a DVector<f64>,
+    /// The solver's report on it (of the fallback closed form when [`fallback`](Self::fallback)
+    /// is set).
+    pub report: SolveReport,
+    /// The task error `e(k) = h_d(k) - h(k)`, one entry per task row (3 for a position task, 6
+    /// for a pose task: position, then the rotation vector of `R_d R^T`).
+    pub error: &'a [f64],
+    /// Why the command is the controller's safe fallback instead of the solver's answer.
+    pub fallback: Option<Fallback>,
+}
+
+impl TrackingController {
+    /// One control step at coordinates `q`; `measured` is the measured tool pose `h(k)`, or
+    /// `None` to use forward kinematics of `q`.
+    pub fn step(
+        &mut self,
+        q: &[f64],
+        measured: Option<&Isometry3<f64>>,
+        desired_now: &Isometry3<f64>,
+        desired_next: &Isometry3<f64>,
+    ) -> Result<StepOutput<'_>, ControlError> {
+        let model = self.model.as_ref();
+        let rows = self.task.rows();
+        // The command of the last step is this step's `v(k-1)` (acceleration limits read it).
+        self.previous_command.copy_from(&self.command);
+        let config = Configuration::compute(model, q, &mut self.data)?;
+        let actual = *measured.unwrap_or(config.data().tool());
+
+        // b = (h_d(k+1) - W (h_d(k) - h(k)) - h(k)) / T0, and the task rows of J.
+        let b = self
+            .task
+            .task_velocity(&actual, desired_now, desired_next, self.period);
+        self.problem.task_velocity.copy_from(&b.rows(0, rows));
+        self.problem
+            .jacobian
+            .copy_from(&config.data().jacobian().rows(0, rows));
+
+        // Proximities once per step, for every objective and limit that reads them.
+        let mut ctx = StepContext::new(config, self.period, rows, &self.previous_command);
+        if let Some((collision, data)) = &mut self.collision {
+            data.update(collision, &config);
+            ctx = ctx.with_collision(CollisionView {
+                model: collision,
+                proximities: data.proximities(),
+            });
+        }
+
+        // v0 = sum_i H_i objective_i(q)
+        self.problem.preferred.fill(0.0);
+        for entry in &mut self.objectives {
+            self.objective_velocity.fill(0.0);
+            entry
+                .objective
+                .preferred_velocity(&ctx, &mut self.objective_velocity)?;
+            // A NaN here would pass through the closed form into the command unnoticed.
+            if let Some(i) = (0..self.objective_velocity.len())
+                .find(|&i| !(entry.weight * self.objective_velocity[i]).is_finite())
+            {
+                return Err(ObjectiveError::NonFinite {
+                    objective: entry.objective.name().to_string(),
+                    field: format!(
+                        "preferred velocity v0 of input `{}`",
+                        model.input_names()[i]
+                    ),
+                    value: entry.weight * self.objective_velocity[i],
+                }
+                .into());
+            }
+            self.problem
+                .preferred
+                .axpy(entry.weight, &self.objective_velocity, 1.0);
+        }
+
+        // lo <= v <= hi and G v <= h: every limit tightens the box, then writes its rows.
+        self.problem.lower.fill(f64::NEG_INFINITY);
+        self.problem.upper.fill(f64::INFINITY);
+        let mut offset = 0;
+        for block in &mut self.limits {
+            block.limit.tighten(
+                &ctx,
+                self.problem.lower.as_mut_slice(),
+                self.problem.upper.as_mut_slice(),
+            )?;
+            let count = block.bounds.len();
+            if count == 0 {
+                continue;
+            }
+            block
+                .limit
+                .write_rows(&ctx, &mut block.rows, &mut block.bounds)?;
+            self.problem
+                .constraint_matrix
+                .rows_mut(offset, count)
+                .copy_from(&block.rows);
+            self.problem
+                .constraint_bound
+                .rows_mut(offset, count)
+                .copy_from(&block.bounds);
+            offset += count;
+        }
+
+        let (report, fallback) = match self.solver.solve(&self.problem, &mut self.command) {
+            Ok(report) => (report, None),
+            Err(failure) if failure.is_solver_failure() => {
+                let (mut reason, iterations) = match failure {
+                    SolverError::QpFailed { status, iterations } => {
+                        (Fallback::Qp(status), iterations)
+                    }
+                    _ => (Fallback::Overflow, 0),
+                };
+                // Safe command: the closed form scaled into the bounds, or a stop (zero, held
+                // inside the bounds) when even the closed form overflows.
+                let mut report = match self.fallback.solve(&self.problem, &mut self.command) {
+                    Ok(report) => report,
+                    Err(SolverError::Overflow { .. }) => {
+                        self.command.fill(0.0);
+                        reason = Fallback::Overflow;
+                        stop_report()
+                    }
+                    Err(invalid) => return Err(invalid.into()),
+                };
+                scale_into_bounds(&mut self.command, &self.problem);
+                // The command sent is inside the bounds; only rows may still be broken.
+                report.bound_violations = 0;
+                report.worst_bound_violation = 0.0;
+                report.closed_form = false;
+                report.iterations = iterations;
+                (report, Some(reason))
+            }
+            Err(other) => return Err(other.into()),
+        };
+        self.error = self.task.error(desired_now, &actual);
+        Ok(StepOutput {
+            command: &self.command,
+            report,
+            error: &self.error.as_slice()[..rows],
+            fallback,
+        })
+    }
+}

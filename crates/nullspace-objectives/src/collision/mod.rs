@@ -1,0 +1,129 @@
+//! Robot bodies and obstacles, and the distance queries between them (parry3d-f64), split as
+//! Pinocchio splits kinematics: an immutable, shareable [`CollisionModel`] (what the bodies and
+//! obstacles are) and per-controller [`CollisionData`] (the proximities of one step).
+//!
+//! The robot's collision shapes come from its model ([`KinematicModel::collision_shapes`]:
+//! URDF `<collision>` primitives, the manifest's footprint and capsules); obstacles come from
+//! the scenario. This module is the one place that converts between nalgebra and parry's glam
+//! types.
+//!
+//! [`KinematicModel::collision_shapes`]: nullspace_kinematics::KinematicModel::collision_shapes
+
+mod data;
+mod model;
+
+pub use data::{CollisionData, CollisionView};
+pub use model::{Body, CollisionModel};
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Vector};
+
+use crate::ObjectiveError;
+
+/// The shape of an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ObstacleShape {
+    /// A sphere.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A box with full side lengths `size`.
+    Box {
+        /// Side lengths (m).
+        size: Vector3<f64>,
+    },
+    /// A cylinder along its local z axis.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Height (m).
+        height: f64,
+    },
+}
+
+/// A static obstacle: a shape at a world pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Name used in logs.
+    pub name: String,
+    /// Its shape.
+    pub shape: ObstacleShape,
+    /// World pose of the shape's centre.
+    pub pose: Isometry3<f64>,
+}
+
+impl Obstacle {
+    /// A vertical cylinder standing on the floor at `(x, y)`.
+    pub fn vertical_cylinder(
+        name: impl Into<String>,
+        x: f64,
+        y: f64,
+        radius: f64,
+        height: f64,
+    ) -> Self {
+        Obstacle {
+            name: name.into(),
+            shape: ObstacleShape::Cylinder { radius, height },
+            pose: Isometry3::translation(x, y, height / 2.0),
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ObjectiveError> {
+        let invalid = |field: &str, value: f64| ObjectiveError::InvalidObstacle {
+            obstacle: self.name.clone(),
+            field: field.to_string(),
+            value,
+        };
+        let pose = self
+            .pose
+            .translation
+            .vector
+            .iter()
+            .chain(self.pose.rotation.coords.iter());
+        if let Some(&value) = pose.clone().find(|x| !x.is_finite()) {
+            return Err(invalid("pose", value));
+        }
+        let sizes: &[(&str, f64)] = match &self.shape {
+            ObstacleShape::Sphere { radius } => &[("radius", *radius)],
+            ObstacleShape::Box { size } => &[("size", size.x), ("size", size.y), ("size", size.z)],
+            ObstacleShape::Cylinder { radius, height } => {
+                &[("radius", *radius), ("height", *height)]
+            }
+        };
+        match sizes.iter().find(|(_, v)| !(*v > 0.0 && v.is_finite())) {
+            Some(&(field, value)) => Err(invalid(field, value)),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The closest approach between one robot body and one obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Proximity {
+    /// Index of the robot body ([`CollisionModel::bodies`]).
+    pub body: usize,
+    /// Index of the obstacle.
+    pub obstacle: usize,
+    /// Signed distance (negative when they overlap), m.
+    pub distance: f64,
+    /// Closest point on the robot body, world.
+    pub robot_point: Vector3<f64>,
+    /// Closest point on the obstacle, world.
+    pub obstacle_point: Vector3<f64>,
+    /// Unit normal from the robot body towards the obstacle, world.
+    pub normal: Vector3<f64>,
+}
+
+/// Parry's cylinders and capsules run along y; URDF's along z.
+fn z_to_y() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2)
+}
+
+fn to_pose(isometry: &Isometry3<f64>) -> Pose {
+    Pose::from(*isometry)
+}
+
+fn to_vector(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}

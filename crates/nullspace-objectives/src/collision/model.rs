@@ -1,0 +1,193 @@
+//! The immutable half: the robot's collision bodies and the obstacles, shared by every
+//! controller and thread (`Send + Sync`, no interior mutability).
+
+use nalgebra::{Isometry3, Matrix6xX};
+use nullspace_kinematics::{KinematicModel, KinematicsData, Primitive};
+use parry3d_f64::query;
+use parry3d_f64::shape::SharedShape;
+
+use super::{Obstacle, ObstacleShape, Proximity, to_pose, to_vector, z_to_y};
+use crate::ObjectiveError;
+
+/// One robot collision body: a parry shape on a link of the model.
+#[derive(Clone)]
+pub struct Body {
+    /// Link index (as [`KinematicModel::link_pose`] numbers links).
+    pub link: usize,
+    /// Whether the body belongs to the platform (it moves with the base only).
+    pub on_platform: bool,
+    local: Isometry3<f64>,
+    shape: SharedShape,
+}
+
+/// The robot's collision bodies and the scenario's obstacles: what collides, not where it is
+/// this step (that is [`CollisionData`](super::CollisionData)).
+///
+/// Built from any [`KinematicModel`] that exposes link poses and collision shapes; a model
+/// without them gives a model with no bodies.
+pub struct CollisionModel {
+    nv: usize,
+    bodies: Vec<Body>,
+    obstacles: Vec<Obstacle>,
+    obstacle_shapes: Vec<SharedShape>,
+}
+
+impl CollisionModel {
+    /// The collision model of `robot`'s collision shapes and `obstacles`.
+    pub fn new(
+        robot: &dyn KinematicModel,
+        obstacles: Vec<Obstacle>,
+    ) -> Result<Self, ObjectiveError> {
+        let bodies = robot
+            .collision_shapes()
+            .iter()
+            .map(|shape| {
+                let (local, parry) = match shape.primitive {
+                    Primitive::Box { size } => (
+                        shape.origin,
+                        SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
+                    ),
+                    Primitive::Sphere { radius } => (shape.origin, SharedShape::ball(radius)),
+                    Primitive::Cylinder { radius, length } => (
+                        shape.origin * z_to_y(),
+                        SharedShape::cylinder(length / 2.0, radius),
+                    ),
+                    Primitive::Capsule { radius, length } => {
+                        (shape.origin, SharedShape::capsule_z(length / 2.0, radius))
+                    }
+                };
+                Body {
+                    link: shape.link,
+                    on_platform: robot.link_on_platform(shape.link),
+                    local,
+                    shape: parry,
+                }
+            })
+            .collect();
+        for obstacle in &obstacles {
+            obstacle.validate()?;
+        }
+        let obstacle_shapes = obstacles
+            .iter()
+            .map(|o| match o.shape {
+                ObstacleShape::Sphere { radius } => SharedShape::ball(radius),
+                ObstacleShape::Box { size } => {
+                    SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0)
+                }
+                ObstacleShape::Cylinder { radius, height } => {
+                    SharedShape::cylinder(height / 2.0, radius)
+                }
+            })
+            .collect();
+        let obstacles = obstacles
+            .into_iter()
+            .map(|mut o| {
+                if matches!(o.shape, ObstacleShape::Cylinder { .. }) {
+                    o.pose *= z_to_y();
+                }
+                o
+            })
+            .collect();
+        Ok(CollisionModel {
+            nv: robot.nv(),
+            bodies,
+            obstacles,
+            obstacle_shapes,
+        })
+    }
+
+    /// Number of inputs of the robot it was built for.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// The robot's collision bodies.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Number of body-obstacle pairs.
+    pub fn pairs(&self) -> usize {
+        self.bodies.len() * self.obstacles.len()
+    }
+
+    /// World pose of body `body` at `q` (with `data` computed at `q`); `None` when `model`
+    /// exposes no link poses.
+    pub fn body_pose(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        body: usize,
+    ) -> Option<Isometry3<f64>> {
+        let b = &self.bodies[body];
+        model.link_pose(data, q, b.link).map(|pose| pose * b.local)
+    }
+
+    /// Every body-obstacle pair closer than `within`, from parry, into `out` (cleared first).
+    pub(super) fn query(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        within: f64,
+        out: &mut Vec<Proximity>,
+    ) {
+        out.clear();
+        for (b, body) in self.bodies.iter().enumerate() {
+            let Some(pose) = self.body_pose(model, data, q, b) else {
+                continue;
+            };
+            let pose = to_pose(&pose);
+            for (o, (obstacle, shape)) in
+                self.obstacles.iter().zip(&self.obstacle_shapes).enumerate()
+            {
+                let Ok(Some(contact)) = query::contact(
+                    &pose,
+                    body.shape.as_ref(),
+                    &to_pose(&obstacle.pose),
+                    shape.as_ref(),
+                    within,
+                ) else {
+                    continue;
+                };
+                if contact.dist < within {
+                    out.push(Proximity {
+                        body: b,
+                        obstacle: o,
+                        distance: contact.dist,
+                        robot_point: to_vector(contact.point1),
+                        obstacle_point: to_vector(contact.point2),
+                        normal: to_vector(contact.normal1),
+                    });
+                }
+            }
+        }
+    }
+
+    /// The approach rate of a proximity: writes `n^T J_c` (one entry per input) into `out`, so
+    /// that `out . v` is how fast the body's closest point moves towards the obstacle and the
+    /// distance changes at `-out . v`. `jacobian` is scratch space (6 x nv).
+    pub fn approach_rates(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &Proximity,
+        jacobian: &mut Matrix6xX<f64>,
+        mut out: impl FnMut(usize, f64),
+    ) {
+        let body = &self.bodies[proximity.body];
+        if !model.link_point_jacobian(data, q, body.link, &proximity.robot_point, jacobian) {
+            return;
+        }
+        for i in 0..jacobian.ncols() {
+            out(i, jacobian.fixed_view::<3, 1>(0, i).dot(&proximity.normal));
+        }
+    }
+}

@@ -1,0 +1,90 @@
+//! The one step context every objective and limit reads.
+
+use nalgebra::DVector;
+use nullspace_kinematics::{Configuration, KinematicModel, KinematicsData};
+
+use crate::{CollisionView, ObjectiveError};
+
+/// What an objective or a limit may read in one control step: the configuration (model, `q`
+/// and the kinematics computed at it, tied together), the control period, the task's row
+/// count, the command of the previous step, and this step's collision proximities.
+///
+/// ```
+/// use nalgebra::DVector;
+/// use nullspace_kinematics::{AkashaModel, Configuration, KinematicModel};
+/// use nullspace_objectives::{Objective, Posture, StepContext};
+/// let model = AkashaModel::default();
+/// let q = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+/// let mut data = model.new_data();
+/// let config = Configuration::compute(&model, &q, &mut data).unwrap();
+/// let previous = DVector::zeros(5);
+/// let ctx = StepContext::new(config, 0.1, 3, &previous);
+/// let mut posture = Posture::new(&model, &[("q2", 1.22, 1.0)]).unwrap();
+/// let mut v0 = DVector::zeros(5);
+/// posture.preferred_velocity(&ctx, &mut v0).unwrap();
+/// assert!((v0[3] - 0.22).abs() < 1e-12); // inputs u, w, q1, q2, q3
+/// ```
+#[derive(Clone, Copy)]
+pub struct StepContext<'a> {
+    config: Configuration<'a>,
+    /// Control period `T0` in seconds.
+    pub period: f64,
+    /// Rows of the task (3: position, 6: pose); the Jacobian's first `task_rows` rows.
+    pub task_rows: usize,
+    /// The command `v(k-1)` of the previous step (zero before the first).
+    pub previous_command: &'a DVector<f64>,
+    /// This step's collision proximities, when the controller has a collision model.
+    pub collision: Option<CollisionView<'a>>,
+}
+
+impl<'a> StepContext<'a> {
+    /// A context without collision data.
+    pub fn new(
+        config: Configuration<'a>,
+        period: f64,
+        task_rows: usize,
+        previous_command: &'a DVector<f64>,
+    ) -> Self {
+        StepContext {
+            config,
+            period,
+            task_rows,
+            previous_command,
+            collision: None,
+        }
+    }
+
+    /// The same context with this step's collision proximities.
+    pub fn with_collision(mut self, collision: CollisionView<'a>) -> Self {
+        self.collision = Some(collision);
+        self
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Configuration<'a> {
+        &self.config
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &'a dyn KinematicModel {
+        self.config.model()
+    }
+
+    /// The coordinates `q`.
+    pub fn q(&self) -> &'a [f64] {
+        self.config.q()
+    }
+
+    /// Forward kinematics and the tool Jacobian at `q`.
+    pub fn data(&self) -> &'a KinematicsData {
+        self.config.data()
+    }
+
+    /// The collision view, or an error naming `who` when the controller has no collision model.
+    pub fn require_collision(&self, who: &str) -> Result<CollisionView<'a>, ObjectiveError> {
+        self.collision.ok_or_else(|| ObjectiveError::Unsupported {
+            objective: who.into(),
+            message: "it needs a collision model (obstacles), and the controller has none".into(),
+        })
+    }
+}

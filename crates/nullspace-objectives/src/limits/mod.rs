@@ -1,0 +1,60 @@
+//! Limits: everything the QP enforces, as one trait. A limit tightens the box `lo <= v <= hi`
+//! and/or writes rows `G v <= h`; the closed form reports what its answer breaks.
+
+mod acceleration;
+mod collision_damper;
+mod position;
+mod velocity;
+
+pub use acceleration::AccelerationLimit;
+pub use collision_damper::CollisionDamper;
+pub use position::PositionLimit;
+pub use velocity::VelocityLimit;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::{ObjectiveError, StepContext};
+
+/// A limit on the inputs of one step.
+///
+/// The controller starts each step from the unbounded box and lets every limit tighten it in
+/// turn ([`tighten`](Self::tighten)), then lets every limit write its own block of
+/// [`rows`](Self::rows) rows ([`write_rows`](Self::write_rows)). A limit keeps any scratch
+/// space it needs, so that a step allocates nothing. Rows a limit does not need in a step must
+/// be written inactive (`0 <= 1`), so that the problem keeps its shape.
+pub trait Limit: Send {
+    /// A short name for logs and errors.
+    fn name(&self) -> &str;
+
+    /// How far (m) this limit needs collision proximities, if it reads them.
+    fn collision_reach(&self) -> Option<f64> {
+        None
+    }
+
+    /// Tightens the box `lower <= v <= upper` (one entry per input).
+    fn tighten(
+        &mut self,
+        ctx: &StepContext<'_>,
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) -> Result<(), ObjectiveError> {
+        let _ = (ctx, lower, upper);
+        Ok(())
+    }
+
+    /// The number of rows of `G v <= h` it writes (0 for a box-only limit).
+    fn rows(&self) -> usize {
+        0
+    }
+
+    /// Writes its rows: `g` is `rows() x nv`, `h` has `rows()` entries.
+    fn write_rows(
+        &mut self,
+        ctx: &StepContext<'_>,
+        g: &mut DMatrix<f64>,
+        h: &mut DVector<f64>,
+    ) -> Result<(), ObjectiveError> {
+        let _ = (ctx, g, h);
+        Ok(())
+    }
+}
