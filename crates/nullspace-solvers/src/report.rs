@@ -9,8 +9,6 @@ pub enum SolveStatus {
     Damped,
     /// An iterative solver stopped at reduced accuracy (Clarabel's `AlmostSolved`).
     AlmostSolved,
-    /// The solver failed and a caller substituted a safe command (see the controller).
-    Fallback,
 }
 
 /// Facts about one solve, cheap to copy (no heap): the control step stays allocation-free.
