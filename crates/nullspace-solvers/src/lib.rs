@@ -3,22 +3,29 @@
 //! A [`VelocityProblem`] holds the task Jacobian `J`, task velocity `b`, preferred velocity
 //! `v0`, input weights, bounds and inequality rows; a [`RedundancySolver`] turns it into the
 //! command `v`. [`PseudoInverse`] is the paper's closed form (eq. 7) with weights and damping;
-//! [`ClarabelQp`] adds bounds and inequality rows through a Clarabel QP, with the closed form
-//! as its fast path.
+//! `ClarabelQp` (feature `qp`, on by default) adds bounds and inequality rows through a Clarabel
+//! QP, with the closed form as its fast path.
+//!
+//! Without the `qp` feature the crate depends on nalgebra and thiserror only: the closed form,
+//! the [`dense`] kernels and [`Manipulability`] stay, and so do [`QpFailure`] and
+//! [`SolverError::QpFailed`] (plain enums a controller's fallback matches on).
 
 #![warn(missing_docs)]
 
 pub mod dense;
 mod error;
+#[cfg(feature = "qp")]
 mod polish;
 mod problem;
 mod pseudo_inverse;
+#[cfg(feature = "qp")]
 mod qp;
 mod report;
 
 pub use error::{MIN_WEIGHT, QpFailure, SolverError};
 pub use problem::VelocityProblem;
 pub use pseudo_inverse::{Damping, PseudoInverse, bound_violations, row_violations};
+#[cfg(feature = "qp")]
 pub use qp::{ClarabelQp, QpSettings};
 pub use report::{SolveReport, SolveStatus};
 
