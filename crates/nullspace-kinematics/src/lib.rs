@@ -9,6 +9,13 @@
 //!
 //! Coordinates `q` are the base pose then the arm joints; inputs `v` are the base velocity
 //! inputs then the joint rates; `q_dot = S(q) v` and the Jacobian is always with respect to `v`.
+//!
+//! # Features
+//!
+//! * `urdf` (default): the URDF loader (`UrdfDocument`, urdf-rs), the `robot.toml` manifest
+//!   (`RobotManifest`, toml), `load_robot` and `Robot::from_urdf*` / `from_manifest*`. Without
+//!   it a [`Robot`] is built from a [`Chain`] with [`Robot::new`], and [`AkashaModel`], FK,
+//!   Jacobians and limits are all there, on nalgebra alone.
 
 #![warn(missing_docs)]
 
@@ -17,9 +24,11 @@ mod base;
 mod chain;
 mod error;
 mod geometry;
+#[cfg(feature = "urdf")]
 mod manifest;
 mod model;
 mod robot;
+#[cfg(feature = "urdf")]
 mod urdf;
 
 pub use akasha::{AkashaDimensions, AkashaModel};
@@ -27,16 +36,19 @@ pub use base::BaseKind;
 pub use chain::{Chain, ChainLink, Joint, JointKind};
 pub use error::{KinematicsError, XmlProblem};
 pub use geometry::{CollisionShape, Primitive, ShapeSource};
+#[cfg(feature = "urdf")]
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
 };
 pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
+#[cfg(feature = "urdf")]
 pub use urdf::{MAX_XML_DEPTH, UrdfDocument};
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
 /// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given
 /// links replace the manifest's own.
+#[cfg(feature = "urdf")]
 pub fn load_robot(
     path: impl AsRef<std::path::Path>,
     base_link: Option<&str>,

@@ -1,26 +1,45 @@
 //! The general robot model: a mobile base carrying a serial chain loaded from URDF.
 
+#[cfg(feature = "urdf")]
 use std::path::Path;
 
 use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
+#[cfg(feature = "urdf")]
 use crate::manifest::{CollisionSpec, RobotManifest};
 use crate::model::{KinematicModel, KinematicsData, Limits, check_state};
+#[cfg(feature = "urdf")]
 use crate::urdf::UrdfDocument;
+#[cfg(feature = "urdf")]
 use crate::{BaseKind, Chain, CollisionShape, KinematicsError, Primitive, ShapeSource};
+#[cfg(not(feature = "urdf"))]
+use crate::{BaseKind, Chain, CollisionShape, KinematicsError, ShapeSource};
 
 /// Immutable robot model (`Send + Sync`): base kind, arm chain, names and limits.
 ///
+/// Built from a `Chain` with [`Robot::new`]; with the `urdf` feature (on by default), also from
+/// a URDF (`from_urdf`, `from_urdf_file`) or a `robot.toml` manifest (`from_manifest`).
+///
 /// ```
-/// use nullspace_kinematics::{BaseKind, KinematicModel, Robot, UrdfDocument};
-/// let urdf = r#"<robot name="one">
-///   <link name="base"/><link name="tool"/>
-///   <joint name="j1" type="revolute"><parent link="base"/><child link="tool"/>
-///     <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
-///     <limit lower="-1" upper="1" velocity="2" effort="1"/></joint>
-/// </robot>"#;
-/// let doc = UrdfDocument::parse(urdf, "one.urdf").unwrap();
-/// let robot = Robot::from_urdf(&doc, "base", "tool", BaseKind::Unicycle).unwrap();
+/// use nalgebra::{Isometry3, Vector3};
+/// use nullspace_kinematics::{BaseKind, Chain, Joint, JointKind, KinematicModel, Robot};
+/// let joint = Joint {
+///     name: "j1".into(),
+///     kind: JointKind::Revolute,
+///     origin: Isometry3::translation(0.0, 0.0, 0.5),
+///     axis: Vector3::z_axis(),
+///     lower: -1.0,
+///     upper: 1.0,
+///     max_velocity: 2.0,
+/// };
+/// let chain = Chain {
+///     joints: vec![joint],
+///     links: Vec::new(),
+///     tip: Isometry3::translation(0.3, 0.0, 0.0),
+///     base_link: "base".into(),
+///     tip_link: "tool".into(),
+/// };
+/// let robot = Robot::new("one", BaseKind::Unicycle, chain);
 /// assert_eq!(robot.coordinate_names(), ["x", "y", "psi", "j1"]);
 /// assert_eq!(robot.input_names(), ["u", "w", "j1"]);
 /// ```
@@ -69,6 +88,21 @@ impl Robot {
     }
 
     /// The chain from `base_link` to `tip_link` of a URDF, on a base of the given kind.
+    ///
+    /// ```
+    /// use nullspace_kinematics::{BaseKind, KinematicModel, Robot, UrdfDocument};
+    /// let urdf = r#"<robot name="one">
+    ///   <link name="base"/><link name="tool"/>
+    ///   <joint name="j1" type="revolute"><parent link="base"/><child link="tool"/>
+    ///     <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+    ///     <limit lower="-1" upper="1" velocity="2" effort="1"/></joint>
+    /// </robot>"#;
+    /// let doc = UrdfDocument::parse(urdf, "one.urdf").unwrap();
+    /// let robot = Robot::from_urdf(&doc, "base", "tool", BaseKind::Unicycle).unwrap();
+    /// assert_eq!(robot.coordinate_names(), ["x", "y", "psi", "j1"]);
+    /// assert_eq!(robot.input_names(), ["u", "w", "j1"]);
+    /// ```
+    #[cfg(feature = "urdf")]
     pub fn from_urdf(
         doc: &UrdfDocument,
         base_link: &str,
@@ -84,12 +118,14 @@ impl Robot {
     }
 
     /// Loads a robot from its manifest (`robot.toml`) and the URDF it names.
+    #[cfg(feature = "urdf")]
     pub fn from_manifest(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         Robot::from_manifest_with(path, None, None)
     }
 
     /// Loads a robot from its manifest, with the base and tip links optionally replaced (to
     /// control another chain of the same robot, e.g. the other arm).
+    #[cfg(feature = "urdf")]
     pub fn from_manifest_with(
         path: impl AsRef<Path>,
         base_link: Option<&str>,
@@ -131,6 +167,7 @@ impl Robot {
     }
 
     /// A fixed-base robot from a bare URDF: the chain from `base_link` (default: the root link) to `tip_link`.
+    #[cfg(feature = "urdf")]
     pub fn from_urdf_file(
         path: impl AsRef<Path>,
         base_link: Option<&str>,
@@ -221,6 +258,7 @@ impl Robot {
             .find(|s| s.source == ShapeSource::Footprint)
     }
 
+    #[cfg(feature = "urdf")]
     fn apply_collision_spec(
         &mut self,
         path: &Path,
@@ -328,6 +366,7 @@ impl Robot {
 
 /// Coordinates and inputs are addressed by name (scenario targets, limits, logs), so a moving
 /// joint must not take a base name; joint names are already unique within the URDF.
+#[cfg(feature = "urdf")]
 fn check_joint_names(
     doc: &UrdfDocument,
     chain: &Chain,
