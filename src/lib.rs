@@ -9,10 +9,13 @@
 //!
 //! * [`kinematics`] — robot models, mobile bases, forward kinematics and Jacobians;
 //! * [`solvers`] — the velocity problem and the redundancy solvers;
-//! * [`objectives`] — secondary objectives;
-//! * [`control`] — the tracking law, trajectories, plants, simulation and metrics.
+//! * [`objectives`] — secondary objectives and limits;
+//! * [`control`] — the tracking law, and (feature `sim`) trajectories, plants, simulation and
+//!   metrics;
+//! * [`nalgebra`] — the linear algebra every signature speaks, so that your `nalgebra` is ours.
 //!
 //! ```
+//! # #[cfg(feature = "sim")] {
 //! use std::sync::Arc;
 //! use nullspace::prelude::*;
 //!
@@ -30,26 +33,65 @@
 //!     .run(|_, _| {})
 //!     .unwrap();
 //! assert!(log.position_error(log.rows() - 1) < 0.01);
+//! # }
+//! ```
+//!
+//! # Cargo features
+//!
+//! Every heavy dependency sits behind a feature; all four are on by default.
+//!
+//! | feature | enables | pulls |
+//! |---|---|---|
+//! | `qp` | `solvers::ClarabelQp`, `QpSettings` (bounds and rows `G v <= h` enforced) | clarabel |
+//! | `collision` | `objectives::CollisionModel`, obstacles, `PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`, `TrackingController::set_collision_model` | parry3d-f64, glamx |
+//! | `urdf` | `kinematics::load_robot`, `Robot::from_urdf*` / `from_manifest*`, `UrdfDocument`, `RobotManifest` | urdf-rs, toml |
+//! | `sim` (implies `collision`) | `control::Simulation`, trajectories, plants, faults, logs, metrics | exmex, rand, rand_distr |
+//!
+//! Without any of them the closed form (`PseudoInverse`), the tracking controller, posture,
+//! manipulability and joint-limit objectives, velocity, position and acceleration limits,
+//! `Robot::new` from a `Chain` and the analytic `AkashaModel` remain, on nalgebra alone. The
+//! closed form on a URDF robot is
+//!
+//! ```toml
+//! nullspace = { version = "0.1", default-features = false, features = ["urdf"] }
+//! ```
+//!
+//! and a controller without the loader, the QP or collisions:
+//!
+//! ```
+//! use std::sync::Arc;
+//! use nullspace::nalgebra::{Isometry3, Translation3, UnitQuaternion};
+//! use nullspace::prelude::*;
+//!
+//! let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+//! let mut controller = TrackingController::new(
+//!     Arc::new(AkashaModel::default()), task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+//! let target = Isometry3::from_parts(Translation3::new(0.7, 0.1, 0.4), UnitQuaternion::identity());
+//! let output = controller.step(&[0.0, 0.0, 0.0, 0.0, 0.5, -0.5], None, &target, &target).unwrap();
+//! assert_eq!(output.command.len(), 5);
 //! ```
 
 #![warn(missing_docs)]
 
+pub use nalgebra;
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;
 pub use nullspace_solvers as solvers;
 
-/// The types most programs need.
+/// The types most programs need (those of a disabled feature are left out).
 pub mod prelude {
+    #[cfg(feature = "sim")]
     pub use nullspace_control::{
-        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Task,
-        TaskKind, TrackingController, Trajectory, WaypointTrajectory,
+        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Trajectory,
+        WaypointTrajectory,
     };
-    pub use nullspace_kinematics::{
-        AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot, load_robot,
-    };
+    pub use nullspace_control::{Task, TaskKind, TrackingController};
+    #[cfg(feature = "urdf")]
+    pub use nullspace_kinematics::load_robot;
+    pub use nullspace_kinematics::{AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot};
     pub use nullspace_objectives::{Limit, Objective, Posture, StepContext};
-    pub use nullspace_solvers::{
-        ClarabelQp, PseudoInverse, QpSettings, RedundancySolver, SolveReport, VelocityProblem,
-    };
+    #[cfg(feature = "qp")]
+    pub use nullspace_solvers::{ClarabelQp, QpSettings};
+    pub use nullspace_solvers::{PseudoInverse, RedundancySolver, SolveReport, VelocityProblem};
 }

@@ -4,10 +4,9 @@ use std::sync::Arc;
 
 use nalgebra::{DMatrix, DVector, Vector6};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
-use nullspace_objectives::{
-    AccelerationLimit, CollisionData, CollisionModel, Limit, Objective, PositionLimit,
-    VelocityLimit,
-};
+use nullspace_objectives::{AccelerationLimit, Limit, Objective, PositionLimit, VelocityLimit};
+#[cfg(feature = "collision")]
+use nullspace_objectives::{CollisionData, CollisionModel};
 use nullspace_solvers::{MIN_WEIGHT, PseudoInverse, RedundancySolver, VelocityProblem};
 
 use crate::{ControlError, Task};
@@ -61,6 +60,7 @@ pub struct TrackingController {
     pub(crate) objectives: Vec<WeightedObjective>,
     pub(crate) limits: Vec<LimitBlock>,
     pub(crate) has_acceleration_limit: bool,
+    #[cfg(feature = "collision")]
     pub(crate) collision: Option<(Arc<CollisionModel>, CollisionData)>,
     pub(crate) data: KinematicsData,
     pub(crate) problem: VelocityProblem,
@@ -98,6 +98,7 @@ impl TrackingController {
             objectives: Vec::new(),
             limits: Vec::new(),
             has_acceleration_limit: false,
+            #[cfg(feature = "collision")]
             collision: None,
         };
         controller.add_limit(Box::new(VelocityLimit))?;
@@ -107,6 +108,7 @@ impl TrackingController {
 
     /// Gives the controller the collision bodies and obstacles that objectives and limits
     /// reading proximities see. Set it before adding them.
+    #[cfg(feature = "collision")]
     pub fn set_collision_model(&mut self, model: Arc<CollisionModel>) -> Result<(), ControlError> {
         if model.nv() != self.model.nv() {
             return Err(ControlError::InvalidParameter {
@@ -121,11 +123,13 @@ impl TrackingController {
     }
 
     /// The collision model, if any.
+    #[cfg(feature = "collision")]
     pub fn collision_model(&self) -> Option<&Arc<CollisionModel>> {
         self.collision.as_ref().map(|(model, _)| model)
     }
 
     /// The largest distance any objective or limit reads proximities at.
+    #[cfg(feature = "collision")]
     fn collision_reach(&self) -> f64 {
         let objectives = self
             .objectives
@@ -137,6 +141,7 @@ impl TrackingController {
 
     /// Makes the collision data look as far as the objectives and limits need, or refuses a
     /// reader of proximities when there is no collision model.
+    #[cfg(feature = "collision")]
     fn require_collision(&mut self, who: &str, reach: Option<f64>) -> Result<(), ControlError> {
         let Some(reach) = reach else { return Ok(()) };
         match &mut self.collision {
@@ -147,6 +152,16 @@ impl TrackingController {
                 }
                 Ok(())
             }
+        }
+    }
+
+    /// Without the `collision` feature there is never a collision model: a reader of
+    /// proximities is refused.
+    #[cfg(not(feature = "collision"))]
+    fn require_collision(&mut self, who: &str, reach: Option<f64>) -> Result<(), ControlError> {
+        match reach {
+            None => Ok(()),
+            Some(_) => Err(ControlError::MissingCollisionModel { who: who.into() }),
         }
     }
 
@@ -285,6 +300,7 @@ impl TrackingController {
     }
 
     /// The proximities of the last step, when there is a collision model.
+    #[cfg(feature = "collision")]
     pub fn collision_data(&self) -> Option<&CollisionData> {
         self.collision.as_ref().map(|(_, data)| data)
     }

@@ -2,7 +2,9 @@
 
 use nalgebra::{DVector, Isometry3};
 use nullspace_kinematics::Configuration;
-use nullspace_objectives::{CollisionView, ObjectiveError, StepContext};
+#[cfg(feature = "collision")]
+use nullspace_objectives::CollisionView;
+use nullspace_objectives::{ObjectiveError, StepContext};
 use nullspace_solvers::{RedundancySolver, SolveReport, SolverError};
 
 use crate::fallback::{scale_into_bounds, stop_report};
@@ -50,14 +52,18 @@ impl TrackingController {
             .copy_from(&config.data().jacobian().rows(0, rows));
 
         // Proximities once per step, for every objective and limit that reads them.
-        let mut ctx = StepContext::new(config, self.period, rows, &self.previous_command);
-        if let Some((collision, data)) = &mut self.collision {
-            data.update(collision, &config);
-            ctx = ctx.with_collision(CollisionView {
-                model: collision,
-                proximities: data.proximities(),
-            });
-        }
+        let ctx = StepContext::new(config, self.period, rows, &self.previous_command);
+        #[cfg(feature = "collision")]
+        let ctx = match &mut self.collision {
+            Some((collision, data)) => {
+                data.update(collision, &config);
+                ctx.with_collision(CollisionView {
+                    model: collision,
+                    proximities: data.proximities(),
+                })
+            }
+            None => ctx,
+        };
 
         // v0 = sum_i H_i objective_i(q)
         self.problem.preferred.fill(0.0);

@@ -3,11 +3,13 @@
 use nalgebra::DVector;
 use nullspace_kinematics::{Configuration, KinematicModel, KinematicsData};
 
+#[cfg(feature = "collision")]
 use crate::{CollisionView, ObjectiveError};
 
 /// What an objective or a limit may read in one control step: the configuration (model, `q`
 /// and the kinematics computed at it, tied together), the control period, the task's row
-/// count, the command of the previous step, and this step's collision proximities.
+/// count, the command of the previous step, and this step's collision proximities (feature
+/// `collision`).
 ///
 /// ```
 /// use nalgebra::DVector;
@@ -34,6 +36,7 @@ pub struct StepContext<'a> {
     /// The command `v(k-1)` of the previous step (zero before the first).
     pub previous_command: &'a DVector<f64>,
     /// This step's collision proximities, when the controller has a collision model.
+    #[cfg(feature = "collision")]
     pub collision: Option<CollisionView<'a>>,
 }
 
@@ -50,11 +53,13 @@ impl<'a> StepContext<'a> {
             period,
             task_rows,
             previous_command,
+            #[cfg(feature = "collision")]
             collision: None,
         }
     }
 
     /// The same context with this step's collision proximities.
+    #[cfg(feature = "collision")]
     pub fn with_collision(mut self, collision: CollisionView<'a>) -> Self {
         self.collision = Some(collision);
         self
@@ -81,6 +86,7 @@ impl<'a> StepContext<'a> {
     }
 
     /// The collision view, or an error naming `who` when the controller has no collision model.
+    #[cfg(feature = "collision")]
     pub fn require_collision(&self, who: &str) -> Result<CollisionView<'a>, ObjectiveError> {
         self.collision.ok_or_else(|| ObjectiveError::Unsupported {
             objective: who.into(),

@@ -5,25 +5,36 @@
 //!   sums them with scalar weights, `v0 = sum_i H_i objective_i(q)`. Trait [`Objective`].
 //! * Limits (`limits/`, one file each) are everything the QP enforces: a box `lo <= v <= hi`
 //!   and/or rows `G v <= h`. Trait [`Limit`].
-//! * Both read one [`StepContext`]; collision geometry is a shared [`CollisionModel`] with
-//!   per-controller [`CollisionData`] (`collision/`).
+//! * Both read one [`StepContext`]; collision geometry is a shared `CollisionModel` with
+//!   per-controller `CollisionData` (`collision/`, feature `collision`).
+//!
+//! # Features
+//!
+//! * `collision` (default): parry3d-f64 and glamx; the collision model and data, obstacles,
+//!   [`StepContext`]'s proximities, and the objectives and limits that read them
+//!   (`PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`). Without it: posture,
+//!   manipulability gradient, joint-limit avoidance and the velocity, position and acceleration
+//!   limits, on nalgebra and the solvers' `dense` kernels (no Clarabel).
 
 #![warn(missing_docs)]
 
+#[cfg(feature = "collision")]
 mod collision;
 mod context;
 pub mod limits;
 mod objectives;
 
+#[cfg(feature = "collision")]
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, Obstacle, ObstacleShape, Proximity,
 };
 pub use context::StepContext;
-pub use limits::{AccelerationLimit, CollisionDamper, Limit, PositionLimit, VelocityLimit};
-pub use objectives::{
-    BodyRepulsion, Distances, JointLimitAvoidance, ManipulabilityGradient, PlatformAvoidance,
-    Posture, PostureTarget,
-};
+#[cfg(feature = "collision")]
+pub use limits::CollisionDamper;
+pub use limits::{AccelerationLimit, Limit, PositionLimit, VelocityLimit};
+#[cfg(feature = "collision")]
+pub use objectives::{BodyRepulsion, Distances, PlatformAvoidance};
+pub use objectives::{JointLimitAvoidance, ManipulabilityGradient, Posture, PostureTarget};
 
 use nalgebra::DVector;
 use nullspace_kinematics::KinematicsError;

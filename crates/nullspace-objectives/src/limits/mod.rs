@@ -2,11 +2,13 @@
 //! and/or writes rows `G v <= h`; the closed form reports what its answer breaks.
 
 mod acceleration;
+#[cfg(feature = "collision")]
 mod collision_damper;
 mod position;
 mod velocity;
 
 pub use acceleration::AccelerationLimit;
+#[cfg(feature = "collision")]
 pub use collision_damper::CollisionDamper;
 pub use position::PositionLimit;
 pub use velocity::VelocityLimit;
