@@ -2,7 +2,7 @@
 //!
 //! * [`Robot`] — immutable model (`Send + Sync`): a [`BaseKind`] and an arm [`Chain`] loaded
 //!   from URDF, with names and [`Limits`]; built from a `robot.toml` manifest
-//!   ([`RobotManifest`]) or from a bare URDF.
+//!   (`RobotManifest`) or from a bare URDF (feature `urdf`), or from a [`Chain`] by hand.
 //! * [`KinematicsData`] — the per-step buffers; [`KinematicModel::compute`] writes forward
 //!   kinematics and the 6 x nv Jacobian into it without allocating.
 //! * [`AkashaModel`] — the paper's robot in closed form, for cross-checking the URDF path.
