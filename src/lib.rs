@@ -10,7 +10,8 @@
 //! * [`kinematics`] — robot models, mobile bases, forward kinematics and Jacobians;
 //! * [`solvers`] — the velocity problem and the redundancy solvers;
 //! * [`objectives`] — secondary objectives;
-//! * [`control`] — the tracking law, trajectories, plants, simulation and metrics.
+//! * [`control`] — the real-time tracking controller (law, objectives, limits, solver);
+//! * [`sim`] — the offline harness: trajectories, plants, faults, simulation, logs and metrics.
 //!
 //! ```
 //! use std::sync::Arc;
@@ -37,18 +38,20 @@
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;
+pub use nullspace_sim as sim;
 pub use nullspace_solvers as solvers;
 
 /// The types most programs need.
 pub mod prelude {
-    pub use nullspace_control::{
-        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Task,
-        TaskKind, TrackingController, Trajectory, WaypointTrajectory,
-    };
+    pub use nullspace_control::{Task, TaskKind, TrackingController};
     pub use nullspace_kinematics::{
         AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot, load_robot,
     };
     pub use nullspace_objectives::{Limit, Objective, Posture, StepContext};
+    pub use nullspace_sim::{
+        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Trajectory,
+        WaypointTrajectory,
+    };
     pub use nullspace_solvers::{
         ClarabelQp, PseudoInverse, QpSettings, RedundancySolver, SolveReport, VelocityProblem,
     };

@@ -14,8 +14,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 use nullspace_cli::scenario::Scenario;
-use nullspace_control::{TimeExpression, evaluate_constant};
 use nullspace_kinematics::{BaseKind, Robot, UrdfDocument};
+use nullspace_sim::{TimeExpression, evaluate_constant};
 
 const ROBOTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots");
 const DEFAULT_SEED: u64 = 0x5eed_2024;

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-use nullspace_control::ControlError;
 use nullspace_kinematics::KinematicsError;
+use nullspace_sim::SimError;
 
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
@@ -59,7 +59,7 @@ pub enum CliError {
         /// The scenario file.
         path: PathBuf,
         /// The control error.
-        source: Box<ControlError>,
+        source: Box<SimError>,
     },
     /// The figures or the report could not be drawn.
     #[error("figures: {0}")]
@@ -81,10 +81,10 @@ impl From<KinematicsError> for CliError {
 }
 
 impl CliError {
-    pub(crate) fn control(path: &std::path::Path, source: ControlError) -> Self {
+    pub(crate) fn control(path: &std::path::Path, source: impl Into<SimError>) -> Self {
         CliError::Control {
             path: path.to_path_buf(),
-            source: Box::new(source),
+            source: Box::new(source.into()),
         }
     }
 

@@ -1,8 +1,9 @@
 //! The figures of a run or a comparison, built from logs: what to plot, not how.
 
-use nullspace_control::{SimulationLog, TaskKind};
+use nullspace_control::TaskKind;
 use nullspace_kinematics::KinematicModel;
 use nullspace_objectives::{Obstacle, ObstacleShape};
+use nullspace_sim::SimulationLog;
 
 use crate::ReportInput;
 use crate::plot::{Panel, Plot2d, Plot3d, Series};

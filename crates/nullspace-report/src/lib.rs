@@ -13,9 +13,9 @@ pub mod plot;
 
 use std::sync::Once;
 
-use nullspace_control::SimulationLog;
 use nullspace_kinematics::KinematicModel;
 use nullspace_objectives::Obstacle;
+use nullspace_sim::SimulationLog;
 use plotters::prelude::*;
 
 pub use html::html;

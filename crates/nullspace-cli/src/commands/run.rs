@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use nullspace_control::{Metrics, PlantKind, SimulationLog};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_objectives::Obstacle;
+use nullspace_sim::{Metrics, PlantKind, SimulationLog};
 use serde::Serialize;
 
 use crate::scenario::Scenario;
@@ -183,7 +183,7 @@ pub fn run(options: &RunOptions) -> Result<String, CliError> {
     Ok(text)
 }
 
-fn settled(stats: &nullspace_control::ErrorStats, unit: &str) -> String {
+fn settled(stats: &nullspace_sim::ErrorStats, unit: &str) -> String {
     match stats.max_after_settling {
         Some(max) => format!("max after {:.1} s {max:.6} {unit}", stats.settle_time),
         None => format!(

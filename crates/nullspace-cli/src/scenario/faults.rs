@@ -4,8 +4,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use nullspace_control::{ControlError, Faults};
 use nullspace_kinematics::KinematicModel;
+use nullspace_sim::Faults;
+use nullspace_sim::SimError;
 use serde::Deserialize;
 
 use crate::CliError;
@@ -130,9 +131,9 @@ pub(super) fn faults(
 }
 
 /// A fault error under its own field, in the scenario's error style.
-pub(super) fn field_error(path: &Path, error: ControlError) -> CliError {
+pub(super) fn field_error(path: &Path, error: SimError) -> CliError {
     match error {
-        ControlError::InvalidFault { field, message } => {
+        SimError::InvalidFault { field, message } => {
             CliError::field(path, format!("faults.{field}"), message)
         }
         other => CliError::field(path, "faults", other),

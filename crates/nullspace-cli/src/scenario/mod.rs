@@ -7,10 +7,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::{CliError, overrides};
-use nullspace_control::{
-    Actuator, PlantKind, Simulation, Task, TaskKind, TrackingController, step_count,
-};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_sim::{Actuator, PlantKind, Simulation, step_count};
 use nullspace_solvers::{
     ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };

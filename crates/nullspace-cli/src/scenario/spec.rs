@@ -36,7 +36,7 @@ pub struct ScenarioFile {
     /// Control period `T0` in seconds.
     pub period: f64,
     /// Most control steps `duration / period` may come to (default
-    /// [`DEFAULT_MAX_STEPS`](nullspace_control::DEFAULT_MAX_STEPS)); every step is logged in memory.
+    /// [`DEFAULT_MAX_STEPS`](nullspace_sim::DEFAULT_MAX_STEPS)); every step is logged in memory.
     #[serde(default = "default_max_steps")]
     pub max_steps: usize,
     /// `design`, `euler` or `exact`.
@@ -78,7 +78,7 @@ pub struct ScenarioFile {
 }
 
 fn default_max_steps() -> usize {
-    nullspace_control::DEFAULT_MAX_STEPS
+    nullspace_sim::DEFAULT_MAX_STEPS
 }
 
 fn default_plant() -> String {

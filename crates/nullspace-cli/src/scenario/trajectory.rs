@@ -1,9 +1,9 @@
 //! The `[task.trajectory]` table: axis expressions or waypoints.
 
 use nalgebra::Vector3;
-use nullspace_control::{
-    ControlError, ExpressionTrajectory, TaskKind, Trajectory, Waypoint, WaypointTrajectory,
-};
+use nullspace_control::TaskKind;
+use nullspace_sim::SimError;
+use nullspace_sim::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
 
 use super::values::{finite, scalars};
 use super::{Scalar, Scenario};
@@ -14,7 +14,7 @@ impl Scenario {
         let path = self.path.as_path();
         let spec = &self.spec.task.trajectory;
         let field = "task.trajectory";
-        let control = |e: ControlError| CliError::field(path, field, e);
+        let control = |e: SimError| CliError::field(path, field, e);
         if let Some(waypoints) = &spec.waypoints {
             if [
                 &spec.x,

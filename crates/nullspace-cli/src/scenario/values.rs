@@ -2,8 +2,9 @@
 
 use std::path::Path;
 
-use nullspace_control::{ControlError, evaluate_constant};
 use nullspace_kinematics::KinematicModel;
+use nullspace_sim::SimError;
+use nullspace_sim::evaluate_constant;
 
 use super::{Scalar, ScenarioFile};
 use crate::CliError;
@@ -74,7 +75,7 @@ pub fn scalar(path: &Path, field: &str, value: &Scalar) -> Result<f64, CliError>
 /// caller names in its own way).
 pub fn constant(text: &str, field: &str) -> Result<f64, String> {
     evaluate_constant(text, field).map_err(|err| match err {
-        ControlError::Expression { message, .. } => message,
+        SimError::Expression { message, .. } => message,
         other => other.to_string(),
     })
 }

@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 
-use crate::ControlError;
+use crate::SimError;
 
 /// The plant models of docs/design.md section 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,12 +24,12 @@ impl PlantKind {
     pub const NAMES: &'static str = "design, euler, exact";
 
     /// Parses `design`, `euler` or `exact`.
-    pub fn from_name(name: &str) -> Result<Self, ControlError> {
+    pub fn from_name(name: &str) -> Result<Self, SimError> {
         match name {
             "design" => Ok(PlantKind::Design),
             "euler" => Ok(PlantKind::Euler),
             "exact" => Ok(PlantKind::Exact),
-            _ => Err(ControlError::UnknownName {
+            _ => Err(SimError::UnknownName {
                 what: "plant",
                 name: name.into(),
                 known: Self::NAMES,
@@ -81,12 +81,12 @@ impl Plant {
         model: &dyn KinematicModel,
         q0: &[f64],
         actuator: Actuator,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, SimError> {
         if let Some(tau) = actuator
             .time_constant
             .filter(|tau| !(*tau >= 0.0 && tau.is_finite()))
         {
-            return Err(ControlError::InvalidParameter {
+            return Err(SimError::InvalidParameter {
                 field: "actuator time constant",
                 value: tau,
                 expected: "it must be a finite, non-negative number of seconds",
@@ -130,16 +130,16 @@ impl Plant {
 
     /// Sets the fraction of each input's drive velocity that reaches the motion (default 1;
     /// wheel slip of a fraction `s` of `u` is a traction `1 - s` on `u`).
-    pub fn set_traction(&mut self, traction: &[f64]) -> Result<(), ControlError> {
+    pub fn set_traction(&mut self, traction: &[f64]) -> Result<(), SimError> {
         if traction.len() != self.traction.len() {
-            return Err(ControlError::WrongLength {
+            return Err(SimError::WrongLength {
                 what: "traction",
                 expected: self.traction.len(),
                 found: traction.len(),
             });
         }
         if let Some(&t) = traction.iter().find(|t| !(0.0..=1.0).contains(*t)) {
-            return Err(ControlError::InvalidParameter {
+            return Err(SimError::InvalidParameter {
                 field: "traction",
                 value: t,
                 expected: "each fraction must lie in [0, 1]",
@@ -152,7 +152,7 @@ impl Plant {
     /// Advances one period `dt` under command `v`; `kinematics` must hold FK and the Jacobian at
     /// the current `q` (the controller computed them this step).
     ///
-    /// A `v` or `kinematics` of another robot is refused with [`ControlError::WrongLength`],
+    /// A `v` or `kinematics` of another robot is refused with [`SimError::WrongLength`],
     /// and the state is left as it was.
     pub fn advance(
         &mut self,
@@ -160,17 +160,17 @@ impl Plant {
         kinematics: &KinematicsData,
         v: &DVector<f64>,
         dt: f64,
-    ) -> Result<(), ControlError> {
+    ) -> Result<(), SimError> {
         let nv = self.applied.len();
         if v.len() != nv {
-            return Err(ControlError::WrongLength {
+            return Err(SimError::WrongLength {
                 what: "command v",
                 expected: nv,
                 found: v.len(),
             });
         }
         if kinematics.jacobian().ncols() != nv {
-            return Err(ControlError::WrongLength {
+            return Err(SimError::WrongLength {
                 what: "Jacobian columns of the kinematics",
                 expected: nv,
                 found: kinematics.jacobian().ncols(),
@@ -235,7 +235,7 @@ mod tests {
                 assert!(
                     matches!(
                         err,
-                        ControlError::WrongLength { what: "command v", expected: 5, found } if found == len
+                        SimError::WrongLength { what: "command v", expected: 5, found } if found == len
                     ),
                     "{err}"
                 );

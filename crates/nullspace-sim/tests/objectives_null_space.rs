@@ -3,15 +3,13 @@
 
 use std::sync::Arc;
 
-use nullspace_control::{
-    Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog, Task, TaskKind,
-    TrackingController,
-};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_objectives::{
     BodyRepulsion, CollisionModel, Distances, JointLimitAvoidance, ManipulabilityGradient,
     Objective, Obstacle, PlatformAvoidance, Posture,
 };
+use nullspace_sim::{Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog};
 use nullspace_solvers::PseudoInverse;
 
 const AKASHA: &str = concat!(

@@ -6,7 +6,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 
-use crate::{ControlError, Faults};
+use crate::{Faults, SimError};
 
 /// Separate streams, so that switching one fault on does not reshuffle the draws of another
 /// (a study over noise levels keeps the same dropped cycles).
@@ -46,7 +46,7 @@ impl FaultInjector {
         model: &dyn KinematicModel,
         period: f64,
         steps: usize,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, SimError> {
         faults.validate(model, period)?;
         // A delay longer than the run only ever shows the initial state: no need to store more.
         let depth = faults.delay.min(steps) + 1;
@@ -89,10 +89,10 @@ impl FaultInjector {
         model: &dyn KinematicModel,
         q: &[f64],
         output: Option<&Isometry3<f64>>,
-    ) -> Result<Option<&Isometry3<f64>>, ControlError> {
+    ) -> Result<Option<&Isometry3<f64>>, SimError> {
         let nq = self.measured_q.len();
         if q.len() != nq {
-            return Err(ControlError::WrongLength {
+            return Err(SimError::WrongLength {
                 what: "measured state q",
                 expected: nq,
                 found: q.len(),

@@ -5,7 +5,8 @@ use std::collections::BTreeMap;
 use nullspace_kinematics::Limits;
 use serde::Serialize;
 
-use crate::{Faults, SimulationLog, TaskKind};
+use crate::{Faults, SimulationLog};
+use nullspace_control::TaskKind;
 
 /// Tolerance below which an excursion past a limit is rounding, not a violation.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;

@@ -3,7 +3,7 @@
 
 mod support;
 
-use nullspace_control::{Faults, PlantKind};
+use nullspace_sim::{Faults, PlantKind};
 use nullspace_solvers::ClarabelQp;
 use proptest::prelude::*;
 use support::experiment1;

@@ -10,9 +10,10 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use nullspace_control::{ExpressionTrajectory, Task, TaskKind, TrackingController, Trajectory};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
 use nullspace_objectives::Posture;
+use nullspace_sim::{ExpressionTrajectory, Trajectory};
 use nullspace_solvers::PseudoInverse;
 use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0};
 
@@ -148,7 +149,7 @@ fn qp_step_on_its_fast_path_allocates_nothing() {
 
 #[test]
 fn faults_add_no_allocation_per_step() {
-    use nullspace_control::{Faults, PlantKind};
+    use nullspace_sim::{Faults, PlantKind};
     let faults = Faults {
         seed: 1,
         q_noise: vec![0.001; 6],

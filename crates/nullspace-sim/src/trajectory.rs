@@ -2,14 +2,14 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::{ControlError, TimeExpression};
+use crate::{SimError, TimeExpression};
 
 /// A desired tool pose as a function of time.
 ///
 /// Position tasks use only the translation; pose tasks also the rotation.
 pub trait Trajectory: Send + Sync {
     /// Desired pose at time `t` (seconds).
-    fn sample(&self, t: f64) -> Result<Isometry3<f64>, ControlError>;
+    fn sample(&self, t: f64) -> Result<Isometry3<f64>, SimError>;
 
     /// Whether the trajectory prescribes an orientation (needed by pose tasks).
     fn has_orientation(&self) -> bool;
@@ -21,7 +21,7 @@ const AXES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 /// (URDF's fixed-axis convention, `R = Rz(yaw) Ry(pitch) Rx(roll)`).
 ///
 /// ```
-/// use nullspace_control::{ExpressionTrajectory, Trajectory};
+/// use nullspace_sim::{ExpressionTrajectory, Trajectory};
 /// let line = ExpressionTrajectory::position(["0.5 + 0.2*t", "0.3*sin(0.4*t)", "0.5"]).unwrap();
 /// let pose = line.sample(1.0).unwrap();
 /// assert!((pose.translation.x - 0.7).abs() < 1e-12);
@@ -34,7 +34,7 @@ pub struct ExpressionTrajectory {
 
 impl ExpressionTrajectory {
     /// A position trajectory from three expressions.
-    pub fn position(axes: [&str; 3]) -> Result<Self, ControlError> {
+    pub fn position(axes: [&str; 3]) -> Result<Self, SimError> {
         Ok(ExpressionTrajectory {
             position: parse_axes(axes, &AXES[..3])?,
             orientation: None,
@@ -42,7 +42,7 @@ impl ExpressionTrajectory {
     }
 
     /// A pose trajectory from position and roll-pitch-yaw expressions.
-    pub fn pose(position: [&str; 3], rpy: [&str; 3]) -> Result<Self, ControlError> {
+    pub fn pose(position: [&str; 3], rpy: [&str; 3]) -> Result<Self, SimError> {
         Ok(ExpressionTrajectory {
             position: parse_axes(position, &AXES[..3])?,
             orientation: Some(parse_axes(rpy, &AXES[3..])?),
@@ -50,7 +50,7 @@ impl ExpressionTrajectory {
     }
 }
 
-fn parse_axes(axes: [&str; 3], names: &[&str]) -> Result<[TimeExpression; 3], ControlError> {
+fn parse_axes(axes: [&str; 3], names: &[&str]) -> Result<[TimeExpression; 3], SimError> {
     let parse = |i: usize| TimeExpression::parse(axes[i], &format!("trajectory {}", names[i]));
     Ok([parse(0)?, parse(1)?, parse(2)?])
 }
@@ -59,12 +59,12 @@ fn eval_axes(
     axes: &[TimeExpression; 3],
     names: &[&'static str],
     t: f64,
-) -> Result<[f64; 3], ControlError> {
+) -> Result<[f64; 3], SimError> {
     let mut out = [0.0; 3];
     for ((value, axis), name) in out.iter_mut().zip(axes).zip(names) {
         *value = axis.eval(t)?;
         if !value.is_finite() {
-            return Err(ControlError::NonFiniteTarget {
+            return Err(SimError::NonFiniteTarget {
                 axis: name,
                 t,
                 value: *value,
@@ -75,7 +75,7 @@ fn eval_axes(
 }
 
 impl Trajectory for ExpressionTrajectory {
-    fn sample(&self, t: f64) -> Result<Isometry3<f64>, ControlError> {
+    fn sample(&self, t: f64) -> Result<Isometry3<f64>, SimError> {
         let [x, y, z] = eval_axes(&self.position, &AXES[..3], t)?;
         let rotation = match &self.orientation {
             Some(axes) => {
@@ -114,9 +114,9 @@ pub struct WaypointTrajectory {
 
 impl WaypointTrajectory {
     /// Waypoints sorted by strictly increasing time; either all or none carry an orientation.
-    pub fn new(waypoints: &[Waypoint]) -> Result<Self, ControlError> {
+    pub fn new(waypoints: &[Waypoint]) -> Result<Self, SimError> {
         if waypoints.is_empty() {
-            return Err(ControlError::Waypoints(
+            return Err(SimError::Waypoints(
                 "at least one waypoint is needed".into(),
             ));
         }
@@ -128,17 +128,17 @@ impl WaypointTrajectory {
                 && w.position.iter().all(|x| x.is_finite())
                 && w.rpy.iter().flatten().all(|x| x.is_finite());
             if !finite {
-                return Err(ControlError::Waypoints(format!(
+                return Err(SimError::Waypoints(format!(
                     "waypoint {i} has a non-finite value"
                 )));
             }
             if w.rpy.is_some() != oriented {
-                return Err(ControlError::Waypoints(format!(
+                return Err(SimError::Waypoints(format!(
                     "waypoint {i}: either every waypoint has an orientation (rpy) or none has"
                 )));
             }
             if let Some(&last) = times.last().filter(|&&last| w.time <= last) {
-                return Err(ControlError::Waypoints(format!(
+                return Err(SimError::Waypoints(format!(
                     "waypoint {i}: time {} does not come after {last}",
                     w.time
                 )));
@@ -159,7 +159,7 @@ impl WaypointTrajectory {
 }
 
 impl Trajectory for WaypointTrajectory {
-    fn sample(&self, t: f64) -> Result<Isometry3<f64>, ControlError> {
+    fn sample(&self, t: f64) -> Result<Isometry3<f64>, SimError> {
         let last = self.times.len() - 1;
         if t <= self.times[0] {
             return Ok(self.poses[0]);

@@ -7,7 +7,7 @@
 //!
 //! A million Clarabel solves take about half a minute in release and far too long in debug,
 //! so the test is ignored by `cargo test` and run by `.ci/run`:
-//! `cargo test --release -p nullspace-control --test qp_endurance -- --ignored`.
+//! `cargo test --release -p nullspace-sim --test qp_endurance -- --ignored`.
 
 mod support;
 

@@ -33,12 +33,11 @@ pub fn experiment1_posture(model: &dyn KinematicModel) -> Posture {
 /// posture objective, plant `plant`, `duration` seconds.
 pub fn experiment1(
     solver: Box<dyn nullspace_solvers::RedundancySolver>,
-    plant: nullspace_control::PlantKind,
+    plant: nullspace_sim::PlantKind,
     duration: f64,
-) -> nullspace_control::Simulation {
-    use nullspace_control::{
-        Actuator, ExpressionTrajectory, Simulation, Task, TaskKind, TrackingController,
-    };
+) -> nullspace_sim::Simulation {
+    use nullspace_control::{Task, TaskKind, TrackingController};
+    use nullspace_sim::{Actuator, ExpressionTrajectory, Simulation};
     let model: std::sync::Arc<dyn KinematicModel> =
         std::sync::Arc::new(nullspace_kinematics::AkashaModel::default());
     let task = Task::new(TaskKind::Position, &[0.9]).unwrap();

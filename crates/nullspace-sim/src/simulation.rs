@@ -10,9 +10,9 @@ use nullspace_solvers::Manipulability;
 
 use crate::log::{ExtraColumns, StepRecord};
 use crate::{
-    Actuator, ControlError, FaultInjector, Faults, Plant, PlantKind, SimulationLog,
-    TrackingController, Trajectory,
+    Actuator, FaultInjector, Faults, Plant, PlantKind, SimError, SimulationLog, Trajectory,
 };
+use nullspace_control::{ControlError, TaskKind, TrackingController};
 
 /// A closed-loop run: `duration / T0` control periods from `q0`.
 ///
@@ -55,22 +55,22 @@ pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
 /// `max_steps` before anything is allocated for them.
 ///
 /// ```
-/// use nullspace_control::step_count;
+/// use nullspace_sim::step_count;
 /// assert_eq!(step_count(30.0, 0.1, 1_000).unwrap(), 300);
 /// assert!(step_count(1e9, 0.1, 1_000_000).is_err());
 /// assert!(step_count(30.0, 1e-300, usize::MAX).is_err());
 /// ```
-pub fn step_count(duration: f64, period: f64, max_steps: usize) -> Result<usize, ControlError> {
+pub fn step_count(duration: f64, period: f64, max_steps: usize) -> Result<usize, SimError> {
     if !(duration >= 0.0 && duration.is_finite()) {
-        return Err(ControlError::InvalidDuration(duration));
+        return Err(SimError::InvalidDuration(duration));
     }
     if !(period > 0.0 && period.is_finite()) {
-        return Err(ControlError::InvalidPeriod(period));
+        return Err(ControlError::InvalidPeriod(period).into());
     }
     let steps = (duration / period).round();
     // Compared as floats: a count past usize::MAX (period 1e-300) must not saturate into range.
     if steps > max_steps as f64 || !steps.is_finite() {
-        return Err(ControlError::TooManySteps {
+        return Err(SimError::TooManySteps {
             duration,
             period,
             steps,
@@ -89,7 +89,7 @@ impl Simulation {
         actuator: Actuator,
         q0: &[f64],
         duration: f64,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, SimError> {
         Simulation::with_max_steps(
             controller,
             trajectory,
@@ -110,10 +110,10 @@ impl Simulation {
         q0: &[f64],
         duration: f64,
         max_steps: usize,
-    ) -> Result<Self, ControlError> {
+    ) -> Result<Self, SimError> {
         let steps = step_count(duration, controller.period(), max_steps)?;
-        if controller.task().kind() == crate::TaskKind::Pose && !trajectory.has_orientation() {
-            return Err(ControlError::MissingOrientation);
+        if controller.task().kind() == TaskKind::Pose && !trajectory.has_orientation() {
+            return Err(SimError::MissingOrientation);
         }
         let plant = Plant::new(plant, controller.model().as_ref(), q0, actuator)?;
         Ok(Simulation {
@@ -129,7 +129,7 @@ impl Simulation {
     }
 
     /// Injects `faults` into the run (validated against the robot and the period).
-    pub fn inject_faults(&mut self, faults: Faults) -> Result<(), ControlError> {
+    pub fn inject_faults(&mut self, faults: Faults) -> Result<(), SimError> {
         let model = self.controller.model().clone();
         let injector =
             FaultInjector::new(faults, model.as_ref(), self.controller.period(), self.steps)?;
@@ -177,10 +177,7 @@ impl Simulation {
     }
 
     /// Runs to the end; `progress(k, steps)` is called after every step.
-    pub fn run(
-        self,
-        mut progress: impl FnMut(usize, usize),
-    ) -> Result<SimulationLog, ControlError> {
+    pub fn run(self, mut progress: impl FnMut(usize, usize)) -> Result<SimulationLog, SimError> {
         let steps = self.steps;
         self.run_inspecting(|k, _| progress(k, steps))
     }
@@ -190,7 +187,7 @@ impl Simulation {
     pub fn run_inspecting(
         self,
         mut inspect: impl FnMut(usize, &TrackingController),
-    ) -> Result<SimulationLog, ControlError> {
+    ) -> Result<SimulationLog, SimError> {
         let extra = self.extra_columns();
         let Simulation {
             mut controller,

@@ -19,12 +19,12 @@ pub use injector::FaultInjector;
 use nullspace_kinematics::{BaseKind, KinematicModel};
 use serde::Serialize;
 
-use crate::ControlError;
+use crate::SimError;
 
 /// The fault settings of one run; [`Faults::default`] injects nothing.
 ///
 /// ```
-/// use nullspace_control::Faults;
+/// use nullspace_sim::Faults;
 /// use nullspace_kinematics::AkashaModel;
 ///
 /// let faults = Faults { h_noise: [0.002; 3], drop_rate: 0.1, seed: 7, ..Faults::default() };
@@ -72,9 +72,8 @@ impl Default for Faults {
 impl Faults {
     /// Checks every field against `model` and the control period `period`; the error names
     /// the field as a scenario writes it (`faults.drop_rate`, `faults.q_noise.psi`).
-    pub fn validate(&self, model: &dyn KinematicModel, period: f64) -> Result<(), ControlError> {
-        let fail =
-            |field: String, message: String| Err(ControlError::InvalidFault { field, message });
+    pub fn validate(&self, model: &dyn KinematicModel, period: f64) -> Result<(), SimError> {
+        let fail = |field: String, message: String| Err(SimError::InvalidFault { field, message });
         if !self.q_noise.is_empty() && self.q_noise.len() != model.nq() {
             return fail(
                 "q_noise".into(),

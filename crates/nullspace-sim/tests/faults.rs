@@ -4,10 +4,11 @@
 mod support;
 
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion};
-use nullspace_control::{
-    Actuator, ControlError, FaultInjector, Faults, Plant, PlantKind, Simulation, SimulationLog,
-};
+
 use nullspace_kinematics::{AkashaModel, KinematicModel};
+use nullspace_sim::{
+    Actuator, FaultInjector, Faults, Plant, PlantKind, SimError, Simulation, SimulationLog,
+};
 use nullspace_solvers::{ClarabelQp, PseudoInverse};
 use support::{EXPERIMENT1_Q0, experiment1};
 
@@ -290,7 +291,7 @@ fn jitter_moves_the_plant_clock_but_not_the_controller_clock() {
 fn bad_settings_are_refused_naming_the_field() {
     let model = AkashaModel::default();
     let check = |faults: Faults, field: &str, text: &str| match faults.validate(&model, 0.1) {
-        Err(ControlError::InvalidFault { field: f, message }) => {
+        Err(SimError::InvalidFault { field: f, message }) => {
             assert_eq!(f, field);
             assert!(message.contains(text), "{message}");
         }

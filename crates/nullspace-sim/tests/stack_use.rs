@@ -2,7 +2,7 @@
 //! the loaders aborted with a stack overflow while building one scenario's trajectory on a
 //! 2 MiB test thread, because every expression carried exmex's inline node storage by value.
 
-use nullspace_control::{ExpressionTrajectory, TimeExpression, Trajectory};
+use nullspace_sim::{ExpressionTrajectory, TimeExpression, Trajectory};
 
 #[test]
 fn expressions_are_small_values() {

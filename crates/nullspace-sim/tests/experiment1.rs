@@ -6,11 +6,9 @@ mod support;
 use std::sync::Arc;
 use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0, experiment1_posture};
 
-use nullspace_control::{
-    Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog, Task, TaskKind,
-    TrackingController,
-};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
+use nullspace_sim::{Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog};
 use nullspace_solvers::PseudoInverse;
 
 fn experiment1(

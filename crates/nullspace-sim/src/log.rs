@@ -5,7 +5,8 @@ use std::io::{self, Write};
 use nalgebra::{DVector, Isometry3, Vector6};
 use nullspace_kinematics::KinematicModel;
 
-use crate::{Faults, TaskKind};
+use crate::Faults;
+use nullspace_control::TaskKind;
 use nullspace_solvers::SolveReport;
 
 /// The optional columns of a log, present when an actuator model or faults make them differ

@@ -4,11 +4,9 @@
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use nullspace_control::{
-    Actuator, ExpressionTrajectory, PlantKind, Simulation, Task, TaskKind, TrackingController,
-    Trajectory,
-};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{BaseKind, KinematicModel, Robot, UrdfDocument};
+use nullspace_sim::{Actuator, ExpressionTrajectory, PlantKind, Simulation, Trajectory};
 use nullspace_solvers::PseudoInverse;
 use proptest::prelude::*;
 
@@ -36,7 +34,7 @@ fn controller(model: &Arc<dyn KinematicModel>, gain: f64) -> TrackingController 
 struct Fixed(Isometry3<f64>);
 
 impl Trajectory for Fixed {
-    fn sample(&self, _t: f64) -> Result<Isometry3<f64>, nullspace_control::ControlError> {
+    fn sample(&self, _t: f64) -> Result<Isometry3<f64>, nullspace_sim::SimError> {
         Ok(self.0)
     }
     fn has_orientation(&self) -> bool {

@@ -4,7 +4,7 @@
 use exmex::prelude::*;
 use exmex::{FloatOpsFactory, MakeOperators, MatchLiteral};
 
-use crate::ControlError;
+use crate::SimError;
 
 /// The longest expression accepted, in bytes. exmex's parse time grows faster than linearly
 /// with length (a 100k-term sum took 39 s); a trajectory is a line of text, and at this length
@@ -75,8 +75,8 @@ enum Role {
 
 impl TimeExpression {
     /// Parses `source`; `field` names it in errors (`trajectory x`, `task.trajectory.x`).
-    pub fn parse(source: &str, field: &str) -> Result<Self, ControlError> {
-        let error = |message: String| ControlError::Expression {
+    pub fn parse(source: &str, field: &str) -> Result<Self, SimError> {
+        let error = |message: String| SimError::Expression {
             field: field.to_string(),
             message,
         };
@@ -132,7 +132,7 @@ impl TimeExpression {
     }
 
     /// Value at time `t`.
-    pub fn eval(&self, t: f64) -> Result<f64, ControlError> {
+    pub fn eval(&self, t: f64) -> Result<f64, SimError> {
         let mut values = [0.0; 3];
         for (value, role) in values.iter_mut().zip(&self.roles[..self.arity]) {
             *value = match role {
@@ -142,7 +142,7 @@ impl TimeExpression {
         }
         self.expression
             .eval(&values[..self.arity])
-            .map_err(|e| ControlError::Expression {
+            .map_err(|e| SimError::Expression {
                 field: self.field.clone(),
                 message: format!("cannot evaluate `{}` at t = {t}: {e}", self.source),
             })
@@ -150,17 +150,17 @@ impl TimeExpression {
 }
 
 /// Evaluates a constant expression such as `"-29*pi/36"`; `field` names it in errors.
-pub fn evaluate_constant(source: &str, field: &str) -> Result<f64, ControlError> {
+pub fn evaluate_constant(source: &str, field: &str) -> Result<f64, SimError> {
     let expression = TimeExpression::parse(source, field)?;
     if expression.depends_on_time() {
-        return Err(ControlError::Expression {
+        return Err(SimError::Expression {
             field: field.to_string(),
             message: format!("`{source}` must be a constant (it uses `t`)"),
         });
     }
     let value = expression.eval(0.0)?;
     if !value.is_finite() {
-        return Err(ControlError::Expression {
+        return Err(SimError::Expression {
             field: field.to_string(),
             message: format!("`{source}` evaluates to {value}"),
         });

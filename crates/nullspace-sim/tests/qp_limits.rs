@@ -6,11 +6,11 @@ mod support;
 use std::sync::Arc;
 use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0, experiment1_posture};
 
-use nullspace_control::{
-    Actuator, ExpressionTrajectory, LIMIT_TOLERANCE, Metrics, PlantKind, Simulation, SimulationLog,
-    Task, TaskKind, TrackingController,
-};
+use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{AkashaModel, KinematicModel, Limits};
+use nullspace_sim::{
+    Actuator, ExpressionTrajectory, LIMIT_TOLERANCE, Metrics, PlantKind, Simulation, SimulationLog,
+};
 use nullspace_solvers::{ClarabelQp, QpSettings, RedundancySolver};
 use proptest::prelude::*;
 

@@ -1,0 +1,32 @@
+//! The offline harness of nullspace: how a simulated robot answers the controller's commands.
+//!
+//! * [`Trajectory`] — [`ExpressionTrajectory`] (per-axis expressions of `t`) and
+//!   [`WaypointTrajectory`].
+//! * [`Plant`] — `design` (the paper's model, eq. 3), `euler`, `exact` (zero-order hold).
+//! * [`Simulation`] — runs a [`TrackingController`](nullspace_control::TrackingController), a
+//!   trajectory and a plant together into a [`SimulationLog`]; [`Metrics`] summarise it.
+//! * [`Faults`] — noise, delay, dropped cycles, period jitter and wheel slip the simulation
+//!   can inject between plant and controller ([`FaultInjector`]).
+
+#![warn(missing_docs)]
+
+mod error;
+mod expression;
+mod faults;
+mod log;
+mod metrics;
+mod plant;
+mod simulation;
+mod trajectory;
+
+pub use error::SimError;
+pub use expression::{MAX_EXPRESSION_LEN, TimeExpression, evaluate_constant};
+pub use faults::{FaultInjector, Faults};
+pub use log::{ExtraColumns, SimulationLog, StepRecord};
+pub use metrics::{
+    Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation,
+    Timing, real, real_or_null,
+};
+pub use plant::{Actuator, Plant, PlantKind};
+pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
+pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
