@@ -1,12 +1,12 @@
 //! The control step allocates nothing after construction (docs/design.md section 7).
 //!
-//! A counting global allocator wraps the system one; this file is its own test binary, so no
-//! other test shares the counter. Only allocations made by this thread are counted.
+//! `allocation-counter` (a dev-dependency) brings a counting global allocator into every binary
+//! that uses it: only this test file, its own test binary, so no other test shares it. It counts
+//! the allocations (a reallocation counts as one) of the calling thread only, so tests running
+//! in parallel on other threads do not disturb a count. No `unsafe` here: the workspace forbids it.
 
 mod support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
@@ -16,33 +16,8 @@ use nullspace_objectives::Posture;
 use nullspace_solvers::PseudoInverse;
 use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0};
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-struct Counting;
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|n| n.get());
-    f();
-    ALLOCATIONS.with(|n| n.get()) - before
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    allocation_counter::measure(f).count_total
 }
 
 fn controller(model: Arc<dyn KinematicModel>, kind: TaskKind) -> TrackingController {
@@ -170,7 +145,7 @@ fn faults_add_no_allocation_per_step() {
         let faulty = allocations_during(|| {
             faulty.run(|_, _| {}).unwrap();
         });
-        faulty as isize - clean as isize
+        faulty as i64 - clean as i64
     };
     // Constant set-up (the log's extra columns, the settings it keeps), nothing per step.
     assert_eq!(extra(1.0), extra(5.0));
