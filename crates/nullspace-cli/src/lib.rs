@@ -6,8 +6,9 @@
 pub mod commands;
 mod error;
 pub mod output;
-pub mod overrides;
-pub mod scenario;
+
+/// Scenario files, now the `nullspace-scenario` library; re-exported for the CLI's callers.
+pub use nullspace_scenario as scenario;
 
 use std::path::{Path, PathBuf};
 

@@ -3,10 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_kinematics::Robot;
 use nullspace_objectives::Obstacle;
-use nullspace_sim::{Metrics, PlantKind, SimulationLog};
-use serde::Serialize;
+use nullspace_sim::{PlantKind, SimulationLog};
 
 use crate::scenario::Scenario;
 use crate::{CliError, output};
@@ -28,32 +27,7 @@ pub struct RunOptions {
     pub no_plots: bool,
 }
 
-/// The body of `summary.json`.
-#[derive(Debug, Serialize)]
-pub struct Summary {
-    /// Scenario name.
-    pub scenario: String,
-    /// Scenario file.
-    pub scenario_file: String,
-    /// Robot name.
-    pub robot: String,
-    /// Solver name.
-    pub solver: String,
-    /// Plant name.
-    pub plant: String,
-    /// Task kind.
-    pub task: String,
-    /// Control period.
-    #[serde(rename = "T0")]
-    pub period: f64,
-    /// Simulated duration in seconds (`steps * T0`).
-    pub duration: f64,
-    /// Control periods simulated.
-    pub steps: usize,
-    /// Metrics.
-    #[serde(flatten)]
-    pub metrics: Metrics,
-}
+pub use nullspace_scenario::Summary;
 
 /// The result of a run, before or after it is written.
 pub struct RunResult {
@@ -83,28 +57,7 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
         sets.push(format!("plant={plant:?}"));
     }
     let scenario = Scenario::load(&options.scenario, &sets)?;
-    let simulation = scenario.simulation()?;
-    let steps = simulation.steps();
-    let solver = simulation.controller().solver_name().to_string();
-    let task = simulation.controller().task().clone();
-    let log = simulation
-        .run(progress_bar())
-        .map_err(|source| CliError::control(&scenario.path, source))?;
-    let max_gain = task.gains().rows(0, task.rows()).max();
-    let metrics = Metrics::from_log(&log, scenario.robot.limits(), max_gain);
-    let summary = Summary {
-        scenario: scenario.name.clone(),
-        scenario_file: scenario.path.display().to_string(),
-        robot: scenario.robot.name().to_string(),
-        solver,
-        plant: scenario.plant.name().to_string(),
-        task: task.kind().name().to_string(),
-        period: scenario.spec.period,
-        // Rounded to the nanosecond so that 3 x 0.1 s reads 0.3 s.
-        duration: (steps as f64 * scenario.spec.period * 1e9).round() / 1e9,
-        steps,
-        metrics,
-    };
+    let (summary, log) = scenario.run(progress_bar())?;
     let mut scenario_text = std::fs::read_to_string(&scenario.path).unwrap_or_default();
     for assignment in &sets {
         scenario_text.push_str(&format!("\n# --set {assignment}"));

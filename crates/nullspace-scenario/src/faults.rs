@@ -9,7 +9,7 @@ use nullspace_sim::Faults;
 use nullspace_sim::SimError;
 use serde::Deserialize;
 
-use crate::CliError;
+use crate::ScenarioError;
 
 /// `[faults]`; every key defaults to no fault.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -80,7 +80,7 @@ pub(super) fn faults(
     spec: &FaultsSpec,
     model: &dyn KinematicModel,
     period: f64,
-) -> Result<Faults, CliError> {
+) -> Result<Faults, ScenarioError> {
     let q_noise = match &spec.q_noise {
         None => Vec::new(),
         Some(PerName::All(sigma)) => vec![*sigma; model.nq()],
@@ -92,7 +92,7 @@ pub(super) fn faults(
                     .iter()
                     .position(|n| n == name)
                     .ok_or_else(|| {
-                        CliError::field(
+                        ScenarioError::field(
                             path,
                             format!("faults.q_noise.{name}"),
                             format!(
@@ -131,11 +131,11 @@ pub(super) fn faults(
 }
 
 /// A fault error under its own field, in the scenario's error style.
-pub(super) fn field_error(path: &Path, error: SimError) -> CliError {
+pub(super) fn field_error(path: &Path, error: SimError) -> ScenarioError {
     match error {
         SimError::InvalidFault { field, message } => {
-            CliError::field(path, format!("faults.{field}"), message)
+            ScenarioError::field(path, format!("faults.{field}"), message)
         }
-        other => CliError::field(path, "faults", other),
+        other => ScenarioError::field(path, "faults", other),
     }
 }

@@ -11,7 +11,7 @@ use nullspace_objectives::{
 
 use super::values::{finite, scalar};
 use super::{ObjectiveSpec, ObstacleSpec, Scenario};
-use crate::CliError;
+use crate::ScenarioError;
 
 impl Scenario {
     /// The obstacles of the scenario, as objectives see them.
@@ -69,29 +69,30 @@ impl Scenario {
     pub(super) fn add_objectives(
         &self,
         controller: &mut TrackingController,
-    ) -> Result<Option<Arc<CollisionModel>>, CliError> {
+    ) -> Result<Option<Arc<CollisionModel>>, ScenarioError> {
         let path = self.path.as_path();
         let needs_scene = !self.spec.obstacles.is_empty() || self.spec.collision.enabled;
         let scene = if needs_scene {
             let model = Arc::new(
                 CollisionModel::new(self.robot.as_ref(), self.obstacles())
-                    .map_err(|e| CliError::field(path, "obstacles", e))?,
+                    .map_err(|e| ScenarioError::field(path, "obstacles", e))?,
             );
             controller
                 .set_collision_model(model.clone())
-                .map_err(|e| CliError::field(path, "obstacles", e))?;
+                .map_err(|e| ScenarioError::field(path, "obstacles", e))?;
             Some(model)
         } else {
             None
         };
         let scene_for = |field: &str| {
-            scene
-                .clone()
-                .ok_or_else(|| CliError::field(path, field, "needs [[obstacles]] in the scenario"))
+            scene.clone().ok_or_else(|| {
+                ScenarioError::field(path, field, "needs [[obstacles]] in the scenario")
+            })
         };
         for (index, objective) in self.spec.objectives.iter().enumerate() {
             let field = format!("objectives[{index}]");
-            let named = |e: nullspace_objectives::ObjectiveError| CliError::field(path, &field, e);
+            let named =
+                |e: nullspace_objectives::ObjectiveError| ScenarioError::field(path, &field, e);
             let (weight, built): (f64, Box<dyn Objective>) = match objective {
                 ObjectiveSpec::Posture {
                     weight,
@@ -107,7 +108,7 @@ impl Scenario {
                         resolved.push((coordinate.as_str(), target, gain));
                     }
                     if let Some(name) = gains.keys().find(|k| !targets.contains_key(*k)) {
-                        return Err(CliError::field(
+                        return Err(ScenarioError::field(
                             path,
                             format!("{field}.gains.{name}"),
                             "has a gain but no target",
@@ -173,7 +174,7 @@ impl Scenario {
             finite(path, &format!("{field}.weight"), weight)?;
             controller
                 .add_objective(weight, built)
-                .map_err(|e| CliError::field(path, &field, e))?;
+                .map_err(|e| ScenarioError::field(path, &field, e))?;
         }
         let collision = &self.spec.collision;
         if collision.enabled {
@@ -183,10 +184,10 @@ impl Scenario {
             };
             let damper =
                 CollisionDamper::new(scene_for("collision")?.as_ref(), distances, collision.gain)
-                    .map_err(|e| CliError::field(path, "collision", e))?;
+                    .map_err(|e| ScenarioError::field(path, "collision", e))?;
             controller
                 .add_limit(Box::new(damper))
-                .map_err(|e| CliError::field(path, "collision", e))?;
+                .map_err(|e| ScenarioError::field(path, "collision", e))?;
         }
         Ok(scene)
     }

@@ -2,14 +2,14 @@
 
 use toml::{Table, Value};
 
-use crate::CliError;
+use crate::ScenarioError;
 
 /// Applies `key.path=value` to `table`. The value is read as TOML (`0.05`, `[0.8,0.8,0.8]`,
 /// `"exact"`, `{ q2 = 1.0 }`), or taken as a bare string when it is not valid TOML (`exact`).
 /// Array elements are addressed by index (`objectives.0.weight`). New keys may be created in
 /// existing tables; whether they are valid is decided when the scenario is read.
-pub fn apply(table: &mut Table, assignment: &str) -> Result<(), CliError> {
-    let fail = |message: String| CliError::Override {
+pub fn apply(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
+    let fail = |message: String| ScenarioError::Override {
         assignment: assignment.to_string(),
         message,
     };

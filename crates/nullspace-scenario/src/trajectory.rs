@@ -7,14 +7,14 @@ use nullspace_sim::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajecto
 
 use super::values::{finite, scalars};
 use super::{Scalar, Scenario};
-use crate::CliError;
+use crate::ScenarioError;
 
 impl Scenario {
-    pub(super) fn trajectory(&self, kind: TaskKind) -> Result<Box<dyn Trajectory>, CliError> {
+    pub(super) fn trajectory(&self, kind: TaskKind) -> Result<Box<dyn Trajectory>, ScenarioError> {
         let path = self.path.as_path();
         let spec = &self.spec.task.trajectory;
         let field = "task.trajectory";
-        let control = |e: SimError| CliError::field(path, field, e);
+        let control = |e: SimError| ScenarioError::field(path, field, e);
         if let Some(waypoints) = &spec.waypoints {
             if [
                 &spec.x,
@@ -27,7 +27,7 @@ impl Scenario {
             .iter()
             .any(|a| a.is_some())
             {
-                return Err(CliError::field(
+                return Err(ScenarioError::field(
                     path,
                     field,
                     "give either axis expressions or waypoints, not both",
@@ -50,14 +50,14 @@ impl Scenario {
             }
             let trajectory = WaypointTrajectory::new(&points).map_err(control)?;
             if kind == TaskKind::Pose && !trajectory.has_orientation() {
-                return Err(CliError::field(
+                return Err(ScenarioError::field(
                     path,
                     field,
                     "a pose task needs `rpy` on every waypoint",
                 ));
             }
             if kind == TaskKind::Position && trajectory.has_orientation() {
-                return Err(CliError::field(
+                return Err(ScenarioError::field(
                     path,
                     field,
                     "waypoint `rpy` is only used by pose tasks (task.kind = \"pose\")",
@@ -65,14 +65,14 @@ impl Scenario {
             }
             return Ok(Box::new(trajectory));
         }
-        let axis = |name: &str, value: &Option<Scalar>| -> Result<String, CliError> {
+        let axis = |name: &str, value: &Option<Scalar>| -> Result<String, ScenarioError> {
             match value {
                 Some(Scalar::Number(x)) => {
                     finite(path, &format!("{field}.{name}"), *x)?;
                     Ok(format!("{x}"))
                 }
                 Some(Scalar::Expression(e)) => Ok(e.clone()),
-                None => Err(CliError::field(
+                None => Err(ScenarioError::field(
                     path,
                     format!("{field}.{name}"),
                     "missing (give x, y and z, or waypoints)",
@@ -92,7 +92,7 @@ impl Scenario {
         match kind {
             TaskKind::Position => {
                 if spec.roll.is_some() || spec.pitch.is_some() || spec.yaw.is_some() {
-                    return Err(CliError::field(
+                    return Err(ScenarioError::field(
                         path,
                         field,
                         "roll, pitch and yaw are only used by pose tasks (task.kind = \"pose\")",

@@ -7,7 +7,7 @@ use nullspace_sim::SimError;
 use nullspace_sim::evaluate_constant;
 
 use super::{Scalar, ScenarioFile};
-use crate::CliError;
+use crate::ScenarioError;
 
 /// The index of input `name`, or an error naming the field and listing the inputs.
 pub(super) fn input_index(
@@ -15,13 +15,13 @@ pub(super) fn input_index(
     field: &str,
     model: &dyn KinematicModel,
     name: &str,
-) -> Result<usize, CliError> {
+) -> Result<usize, ScenarioError> {
     model
         .input_names()
         .iter()
         .position(|n| n == name)
         .ok_or_else(|| {
-            CliError::field(
+            ScenarioError::field(
                 path,
                 field,
                 format!(
@@ -37,10 +37,10 @@ pub(super) fn initial_state(
     path: &Path,
     spec: &ScenarioFile,
     robot: &dyn KinematicModel,
-) -> Result<Vec<f64>, CliError> {
+) -> Result<Vec<f64>, ScenarioError> {
     let names = robot.coordinate_names();
     if spec.initial.q.len() != names.len() {
-        return Err(CliError::field(
+        return Err(ScenarioError::field(
             path,
             "initial.q",
             format!(
@@ -61,11 +61,11 @@ pub(super) fn initial_state(
 }
 
 /// Evaluates a number or constant expression, requiring a finite result.
-pub fn scalar(path: &Path, field: &str, value: &Scalar) -> Result<f64, CliError> {
+pub fn scalar(path: &Path, field: &str, value: &Scalar) -> Result<f64, ScenarioError> {
     let x = match value {
         Scalar::Number(x) => *x,
         Scalar::Expression(e) => {
-            constant(e, field).map_err(|message| CliError::field(path, field, message))?
+            constant(e, field).map_err(|message| ScenarioError::field(path, field, message))?
         }
     };
     finite(path, field, x)
@@ -84,7 +84,7 @@ pub(super) fn scalars(
     path: &Path,
     field: &str,
     values: &[Scalar; 3],
-) -> Result<[f64; 3], CliError> {
+) -> Result<[f64; 3], ScenarioError> {
     Ok([
         scalar(path, field, &values[0])?,
         scalar(path, field, &values[1])?,
@@ -92,11 +92,11 @@ pub(super) fn scalars(
     ])
 }
 
-pub(super) fn finite(path: &Path, field: &str, x: f64) -> Result<f64, CliError> {
+pub(super) fn finite(path: &Path, field: &str, x: f64) -> Result<f64, ScenarioError> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(CliError::field(
+        Err(ScenarioError::field(
             path,
             field,
             format!("is {x}; it must be a finite number"),
@@ -104,11 +104,11 @@ pub(super) fn finite(path: &Path, field: &str, x: f64) -> Result<f64, CliError> 
     }
 }
 
-pub(super) fn positive_finite(path: &Path, field: &str, x: f64) -> Result<f64, CliError> {
+pub(super) fn positive_finite(path: &Path, field: &str, x: f64) -> Result<f64, ScenarioError> {
     if x > 0.0 && x.is_finite() {
         Ok(x)
     } else {
-        Err(CliError::field(
+        Err(ScenarioError::field(
             path,
             field,
             format!("is {x}; it must be a positive, finite number"),

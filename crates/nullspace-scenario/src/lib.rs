@@ -1,12 +1,26 @@
-//! Scenario files: robot, timing, plant, solver, task, initial state and objectives in TOML.
+//! Scenario files as a library: robot, timing, plant, solver, task, initial state, objectives,
+//! obstacles, limits and faults in TOML, read ([`Scenario::load`], with `--set`-style
+//! overrides), validated with errors that name the file and field ([`ScenarioError`]),
+//! assembled into a controller and simulation ([`Scenario::simulation`]) and run
+//! ([`Scenario::run`]: the summary of `summary.json` and the log of `trajectory.csv`). The
+//! command line keeps arguments, files and printing.
+//!
+//! ```
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/akasha/experiment1.toml");
+//! let scenario = nullspace_scenario::Scenario::load(path.as_ref(), &["duration=1".into()]).unwrap();
+//! let (summary, log) = scenario.run(|_, _| {}).unwrap();
+//! assert_eq!(summary.steps, 10);
+//! assert_eq!(log.rows(), 11);
+//! ```
 //!
 //! See `docs/scenario-format.md` for the full format; `robots/akasha/experiment1.toml` is the
 //! reference example.
 
+#![warn(missing_docs)]
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::{CliError, overrides};
 use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
 use nullspace_sim::{Actuator, PlantKind, Simulation, step_count};
@@ -14,13 +28,18 @@ use nullspace_solvers::{
     ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
+mod error;
 mod faults;
 mod objectives;
+pub mod overrides;
+mod run;
 mod spec;
 mod trajectory;
 mod values;
 
+pub use error::ScenarioError;
 pub use faults::{FaultsSpec, PerAxis, PerName, Slip};
+pub use run::Summary;
 pub use spec::*;
 pub use values::{constant, scalar};
 use values::{initial_state, input_index, positive_finite};
@@ -77,12 +96,12 @@ impl SolverKind {
 impl Scenario {
     /// Reads `path`, applies `--set` overrides, and validates everything that can be checked
     /// before running (the robot is loaded).
-    pub fn load(path: &Path, sets: &[String]) -> Result<Self, CliError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
+    pub fn load(path: &Path, sets: &[String]) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut table: toml::Table = toml::from_str(&text).map_err(|e| CliError::Toml {
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| ScenarioError::Toml {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
@@ -95,7 +114,7 @@ impl Scenario {
                 // toml repeats the path on a second line; the first line says it all.
                 let message = e.inner().to_string();
                 let message = message.lines().next().unwrap_or_default().to_string();
-                CliError::field(
+                ScenarioError::field(
                     path,
                     if field == "." {
                         "(top level)".to_string()
@@ -116,11 +135,11 @@ impl Scenario {
             } else {
                 "(file name)"
             };
-            CliError::field(path, field, format!("`{name}` {message}"))
+            ScenarioError::field(path, field, format!("`{name}` {message}"))
         })?;
         positive_finite(path, "period", spec.period)?;
         if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
-            return Err(CliError::field(
+            return Err(ScenarioError::field(
                 path,
                 "duration",
                 format!(
@@ -130,11 +149,11 @@ impl Scenario {
             ));
         }
         step_count(spec.duration, spec.period, spec.max_steps)
-            .map_err(|e| CliError::field(path, "duration", e))?;
-        let plant =
-            PlantKind::from_name(&spec.plant).map_err(|e| CliError::field(path, "plant", e))?;
+            .map_err(|e| ScenarioError::field(path, "duration", e))?;
+        let plant = PlantKind::from_name(&spec.plant)
+            .map_err(|e| ScenarioError::field(path, "plant", e))?;
         let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
-            CliError::field(
+            ScenarioError::field(
                 path,
                 "solver",
                 format!(
@@ -164,7 +183,7 @@ impl Scenario {
     }
 
     /// Builds the simulation this scenario describes.
-    pub fn simulation(&self) -> Result<Simulation, CliError> {
+    pub fn simulation(&self) -> Result<Simulation, ScenarioError> {
         let path = self.path.as_path();
         let spec = &self.spec;
         let model: Arc<dyn KinematicModel> = self.robot.clone();
@@ -172,7 +191,7 @@ impl Scenario {
             "position" => TaskKind::Position,
             "pose" => TaskKind::Pose,
             other => {
-                return Err(CliError::field(
+                return Err(ScenarioError::field(
                     path,
                     "task.kind",
                     format!("unknown task kind `{other}` (known: position, pose)"),
@@ -180,7 +199,7 @@ impl Scenario {
             }
         };
         if kind.rows() > model.nv() {
-            return Err(CliError::field(
+            return Err(ScenarioError::field(
                 path,
                 "task.kind",
                 format!(
@@ -194,14 +213,14 @@ impl Scenario {
             ));
         }
         let task = Task::new(kind, &spec.task.gains)
-            .map_err(|e| CliError::field(path, "task.gains", e))?;
+            .map_err(|e| ScenarioError::field(path, "task.gains", e))?;
         let solver = self.solver()?;
         let mut controller = TrackingController::new(model.clone(), task, spec.period, solver)
-            .map_err(|e| CliError::field(path, "period", e))?;
+            .map_err(|e| ScenarioError::field(path, "period", e))?;
         controller.set_fallback(self.fallback());
         controller
             .set_position_limit_gain(spec.limits.position_gain)
-            .map_err(|e| CliError::field(path, "limits.position_gain", e))?;
+            .map_err(|e| ScenarioError::field(path, "limits.position_gain", e))?;
         if !spec.limits.acceleration.is_empty() {
             let mut limits = vec![f64::INFINITY; model.nv()];
             for (name, &a) in &spec.limits.acceleration {
@@ -212,7 +231,7 @@ impl Scenario {
             }
             controller
                 .set_acceleration_limits(&limits)
-                .map_err(|e| CliError::field(path, "limits.acceleration", e))?;
+                .map_err(|e| ScenarioError::field(path, "limits.acceleration", e))?;
         }
         if !spec.input_weights.is_empty() {
             let mut weights = vec![1.0; model.nv()];
@@ -220,7 +239,7 @@ impl Scenario {
                 let field = format!("input_weights.{name}");
                 let i = input_index(path, &field, model.as_ref(), name)?;
                 if !(w.is_finite() && w >= MIN_WEIGHT) {
-                    return Err(CliError::field(
+                    return Err(ScenarioError::field(
                         path,
                         field,
                         format!(
@@ -232,7 +251,7 @@ impl Scenario {
             }
             controller
                 .set_input_weights(&weights)
-                .map_err(|e| CliError::field(path, "input_weights", e))?;
+                .map_err(|e| ScenarioError::field(path, "input_weights", e))?;
         }
         let scene = self.add_objectives(&mut controller)?;
         let trajectory = self.trajectory(kind)?;
@@ -249,7 +268,7 @@ impl Scenario {
             spec.duration,
             spec.max_steps,
         )
-        .map_err(|source| CliError::control(path, source))?;
+        .map_err(|source| ScenarioError::control(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
             simulation.monitor_clearance(scene);
         }
@@ -262,7 +281,7 @@ impl Scenario {
         Ok(simulation)
     }
 
-    fn solver(&self) -> Result<Box<dyn RedundancySolver>, CliError> {
+    fn solver(&self) -> Result<Box<dyn RedundancySolver>, ScenarioError> {
         let settings = &self.spec.pseudo_inverse;
         positive_finite(&self.path, "pseudo_inverse.epsilon", settings.epsilon)?;
         positive_finite(&self.path, "pseudo_inverse.lambda_max", settings.lambda_max)?;
@@ -289,7 +308,7 @@ impl Scenario {
             expected,
         }) = ClarabelQp::validate_settings(&settings)
         {
-            return Err(CliError::field(
+            return Err(ScenarioError::field(
                 &self.path,
                 format!("qp.{field}"),
                 format!("is {value}; {expected}"),

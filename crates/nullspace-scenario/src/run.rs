@@ -1,0 +1,67 @@
+//! Running a scenario: the simulation it describes, and the summary of `summary.json`.
+
+use nullspace_kinematics::KinematicModel;
+use nullspace_sim::{Metrics, SimulationLog};
+use serde::Serialize;
+
+use crate::{Scenario, ScenarioError};
+
+/// The body of `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Scenario file.
+    pub scenario_file: String,
+    /// Robot name.
+    pub robot: String,
+    /// Solver name.
+    pub solver: String,
+    /// Plant name.
+    pub plant: String,
+    /// Task kind.
+    pub task: String,
+    /// Control period.
+    #[serde(rename = "T0")]
+    pub period: f64,
+    /// Simulated duration in seconds (`steps * T0`).
+    pub duration: f64,
+    /// Control periods simulated.
+    pub steps: usize,
+    /// Metrics.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+}
+
+impl Scenario {
+    /// Simulates the scenario; `progress(k, steps)` is called after every step. Returns the
+    /// summary (the body of `summary.json`) and the log (`trajectory.csv`).
+    pub fn run(
+        &self,
+        progress: impl FnMut(usize, usize),
+    ) -> Result<(Summary, SimulationLog), ScenarioError> {
+        let simulation = self.simulation()?;
+        let steps = simulation.steps();
+        let solver = simulation.controller().solver_name().to_string();
+        let task = simulation.controller().task().clone();
+        let log = simulation
+            .run(progress)
+            .map_err(|source| ScenarioError::control(&self.path, source))?;
+        let max_gain = task.gains().rows(0, task.rows()).max();
+        let metrics = Metrics::from_log(&log, self.robot.limits(), max_gain);
+        let summary = Summary {
+            scenario: self.name.clone(),
+            scenario_file: self.path.display().to_string(),
+            robot: self.robot.name().to_string(),
+            solver,
+            plant: self.plant.name().to_string(),
+            task: task.kind().name().to_string(),
+            period: self.spec.period,
+            // Rounded to the nanosecond so that 3 x 0.1 s reads 0.3 s.
+            duration: (steps as f64 * self.spec.period * 1e9).round() / 1e9,
+            steps,
+            metrics,
+        };
+        Ok((summary, log))
+    }
+}
