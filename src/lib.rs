@@ -10,8 +10,9 @@
 //! * [`kinematics`] — robot models, mobile bases, forward kinematics and Jacobians;
 //! * [`solvers`] — the velocity problem and the redundancy solvers;
 //! * [`objectives`] — secondary objectives and limits;
-//! * [`control`] — the tracking law, and (feature `sim`) trajectories, plants, simulation and
-//!   metrics;
+//! * [`control`] — the real-time tracking controller (law, objectives, limits, solver);
+//! * `sim` (feature `sim`, `nullspace-sim`) — the offline harness: trajectories, plants, faults,
+//!   simulation, logs and metrics;
 //! * [`nalgebra`] — the linear algebra every signature speaks, so that your `nalgebra` is ours.
 //!
 //! ```
@@ -45,7 +46,7 @@
 //! | `qp` | `solvers::ClarabelQp`, `QpSettings` (bounds and rows `G v <= h` enforced) | clarabel |
 //! | `collision` | `objectives::CollisionModel`, obstacles, `PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`, `TrackingController::set_collision_model` | parry3d-f64, glamx |
 //! | `urdf` | `kinematics::load_robot`, `Robot::from_urdf*` / `from_manifest*`, `UrdfDocument`, `RobotManifest` | urdf-rs, toml |
-//! | `sim` (implies `collision`) | `control::Simulation`, trajectories, plants, faults, logs, metrics | exmex, rand, rand_distr |
+//! | `sim` (implies `collision`) | `sim` (`nullspace-sim`): `Simulation`, trajectories, plants, faults, logs, metrics | exmex, rand, rand_distr |
 //!
 //! Without any of them the closed form (`PseudoInverse`), the tracking controller, posture,
 //! manipulability and joint-limit objectives, velocity, position and acceleration limits,
@@ -77,20 +78,22 @@ pub use nalgebra;
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;
+#[cfg(feature = "sim")]
+pub use nullspace_sim as sim;
 pub use nullspace_solvers as solvers;
 
 /// The types most programs need (those of a disabled feature are left out).
 pub mod prelude {
-    #[cfg(feature = "sim")]
-    pub use nullspace_control::{
-        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Trajectory,
-        WaypointTrajectory,
-    };
     pub use nullspace_control::{Task, TaskKind, TrackingController};
     #[cfg(feature = "urdf")]
     pub use nullspace_kinematics::load_robot;
     pub use nullspace_kinematics::{AkashaModel, BaseKind, KinematicModel, KinematicsData, Robot};
     pub use nullspace_objectives::{Limit, Objective, Posture, StepContext};
+    #[cfg(feature = "sim")]
+    pub use nullspace_sim::{
+        Actuator, ExpressionTrajectory, Metrics, PlantKind, Simulation, SimulationLog, Trajectory,
+        WaypointTrajectory,
+    };
     #[cfg(feature = "qp")]
     pub use nullspace_solvers::{ClarabelQp, QpSettings};
     pub use nullspace_solvers::{PseudoInverse, RedundancySolver, SolveReport, VelocityProblem};

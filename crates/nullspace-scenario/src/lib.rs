@@ -1,0 +1,343 @@
+//! Scenario files as a library: robot, timing, plant, solver, task, initial state, objectives,
+//! obstacles, limits and faults in TOML, read ([`Scenario::load`], with `--set`-style
+//! overrides), validated with errors that name the file and field ([`ScenarioError`]),
+//! assembled into a controller and simulation ([`Scenario::simulation`]) and run
+//! ([`Scenario::run`]: the summary of `summary.json` and the log of `trajectory.csv`). The
+//! command line keeps arguments, files and printing.
+//!
+//! ```
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/akasha/experiment1.toml");
+//! let scenario = nullspace_scenario::Scenario::load(path.as_ref(), &["duration=1".into()]).unwrap();
+//! let (summary, log) = scenario.run(|_, _| {}).unwrap();
+//! assert_eq!(summary.steps, 10);
+//! assert_eq!(log.rows(), 11);
+//! ```
+//!
+//! See `docs/scenario-format.md` for the full format; `robots/akasha/experiment1.toml` is the
+//! reference example.
+
+#![warn(missing_docs)]
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nullspace_control::{Task, TaskKind, TrackingController};
+use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_sim::{Actuator, PlantKind, Simulation, step_count};
+use nullspace_solvers::{
+    ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
+};
+
+mod error;
+mod faults;
+mod objectives;
+pub mod overrides;
+mod run;
+mod spec;
+mod trajectory;
+mod values;
+
+pub use error::ScenarioError;
+pub use faults::{FaultsSpec, PerAxis, PerName, Slip};
+pub use run::Summary;
+pub use spec::*;
+pub use values::{constant, scalar};
+use values::{initial_state, input_index, positive_finite};
+
+/// A scenario read, overridden and validated, with its robot loaded.
+pub struct Scenario {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// Its name.
+    pub name: String,
+    /// The file contents after overrides.
+    pub spec: ScenarioFile,
+    /// The robot.
+    pub robot: Arc<Robot>,
+    /// Initial coordinates.
+    pub q0: Vec<f64>,
+    /// Plant kind.
+    pub plant: PlantKind,
+    /// Solver kind.
+    pub solver: SolverKind,
+}
+
+/// The solvers a scenario can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// The closed form (`pseudo-inverse`, or `pinv`).
+    PseudoInverse,
+    /// The Clarabel QP (`qp`).
+    Qp,
+}
+
+impl SolverKind {
+    /// Every name, for messages.
+    pub const NAMES: &'static str = "pseudo-inverse (or pinv), qp";
+
+    /// The solver called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "pseudo-inverse" | "pinv" => Some(SolverKind::PseudoInverse),
+            "qp" => Some(SolverKind::Qp),
+            _ => None,
+        }
+    }
+
+    /// The name summaries and folders use.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::PseudoInverse => "pseudo-inverse",
+            SolverKind::Qp => "qp",
+        }
+    }
+}
+
+impl Scenario {
+    /// Reads `path`, applies `--set` overrides, and validates everything that can be checked
+    /// before running (the robot is loaded).
+    pub fn load(path: &Path, sets: &[String]) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut table: toml::Table = toml::from_str(&text).map_err(|e| ScenarioError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        for assignment in sets {
+            overrides::apply(&mut table, assignment)?;
+        }
+        let spec: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| {
+                let field = e.path().to_string();
+                // toml repeats the path on a second line; the first line says it all.
+                let message = e.inner().to_string();
+                let message = message.lines().next().unwrap_or_default().to_string();
+                ScenarioError::field(
+                    path,
+                    if field == "." {
+                        "(top level)".to_string()
+                    } else {
+                        field
+                    },
+                    message,
+                )
+            })?;
+        let name = spec.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into())
+        });
+        check_folder_name(&name).map_err(|message| {
+            let field = if spec.name.is_some() {
+                "name"
+            } else {
+                "(file name)"
+            };
+            ScenarioError::field(path, field, format!("`{name}` {message}"))
+        })?;
+        positive_finite(path, "period", spec.period)?;
+        if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
+            return Err(ScenarioError::field(
+                path,
+                "duration",
+                format!(
+                    "is {}; it must be a finite, non-negative number of seconds",
+                    spec.duration
+                ),
+            ));
+        }
+        step_count(spec.duration, spec.period, spec.max_steps)
+            .map_err(|e| ScenarioError::field(path, "duration", e))?;
+        let plant = PlantKind::from_name(&spec.plant)
+            .map_err(|e| ScenarioError::field(path, "plant", e))?;
+        let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
+            ScenarioError::field(
+                path,
+                "solver",
+                format!(
+                    "unknown solver `{}` (known: {})",
+                    spec.solver,
+                    SolverKind::NAMES
+                ),
+            )
+        })?;
+        let folder = path.parent().unwrap_or_else(|| Path::new("."));
+        let robot_path = folder.join(&spec.robot);
+        let robot = Arc::new(nullspace_kinematics::load_robot(
+            &robot_path,
+            spec.base_link.as_deref(),
+            spec.tip_link.as_deref(),
+        )?);
+        let q0 = initial_state(path, &spec, robot.as_ref())?;
+        Ok(Scenario {
+            path: path.to_path_buf(),
+            name,
+            spec,
+            robot,
+            q0,
+            plant,
+            solver,
+        })
+    }
+
+    /// Builds the simulation this scenario describes.
+    pub fn simulation(&self) -> Result<Simulation, ScenarioError> {
+        let path = self.path.as_path();
+        let spec = &self.spec;
+        let model: Arc<dyn KinematicModel> = self.robot.clone();
+        let kind = match spec.task.kind.as_str() {
+            "position" => TaskKind::Position,
+            "pose" => TaskKind::Pose,
+            other => {
+                return Err(ScenarioError::field(
+                    path,
+                    "task.kind",
+                    format!("unknown task kind `{other}` (known: position, pose)"),
+                ));
+            }
+        };
+        if kind.rows() > model.nv() {
+            return Err(ScenarioError::field(
+                path,
+                "task.kind",
+                format!(
+                    "a {} task has {} rows but robot `{}` has only {} inputs ({}): it cannot be tracked",
+                    kind.name(),
+                    kind.rows(),
+                    model.name(),
+                    model.nv(),
+                    model.input_names().join(", ")
+                ),
+            ));
+        }
+        let task = Task::new(kind, &spec.task.gains)
+            .map_err(|e| ScenarioError::field(path, "task.gains", e))?;
+        let solver = self.solver()?;
+        let mut controller = TrackingController::new(model.clone(), task, spec.period, solver)
+            .map_err(|e| ScenarioError::field(path, "period", e))?;
+        controller.set_fallback(self.fallback());
+        controller
+            .set_position_limit_gain(spec.limits.position_gain)
+            .map_err(|e| ScenarioError::field(path, "limits.position_gain", e))?;
+        if !spec.limits.acceleration.is_empty() {
+            let mut limits = vec![f64::INFINITY; model.nv()];
+            for (name, &a) in &spec.limits.acceleration {
+                let field = format!("limits.acceleration.{name}");
+                let i = input_index(path, &field, model.as_ref(), name)?;
+                positive_finite(path, &field, a)?;
+                limits[i] = a;
+            }
+            controller
+                .set_acceleration_limits(&limits)
+                .map_err(|e| ScenarioError::field(path, "limits.acceleration", e))?;
+        }
+        if !spec.input_weights.is_empty() {
+            let mut weights = vec![1.0; model.nv()];
+            for (name, &w) in &spec.input_weights {
+                let field = format!("input_weights.{name}");
+                let i = input_index(path, &field, model.as_ref(), name)?;
+                if !(w.is_finite() && w >= MIN_WEIGHT) {
+                    return Err(ScenarioError::field(
+                        path,
+                        field,
+                        format!(
+                            "is {w}; an input weight must be finite and at least {MIN_WEIGHT:e} (so that 1/w is finite)"
+                        ),
+                    ));
+                }
+                weights[i] = w;
+            }
+            controller
+                .set_input_weights(&weights)
+                .map_err(|e| ScenarioError::field(path, "input_weights", e))?;
+        }
+        let scene = self.add_objectives(&mut controller)?;
+        let trajectory = self.trajectory(kind)?;
+        let actuator = Actuator {
+            saturate: spec.actuator.saturate,
+            time_constant: spec.actuator.time_constant,
+        };
+        let mut simulation = Simulation::with_max_steps(
+            controller,
+            trajectory,
+            self.plant,
+            actuator,
+            &self.q0,
+            spec.duration,
+            spec.max_steps,
+        )
+        .map_err(|source| ScenarioError::control(path, source))?;
+        if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
+            simulation.monitor_clearance(scene);
+        }
+        if let Some(spec) = &spec.faults {
+            let faults = faults::faults(path, spec, model.as_ref(), self.spec.period)?;
+            simulation
+                .inject_faults(faults)
+                .map_err(|e| faults::field_error(path, e))?;
+        }
+        Ok(simulation)
+    }
+
+    fn solver(&self) -> Result<Box<dyn RedundancySolver>, ScenarioError> {
+        let settings = &self.spec.pseudo_inverse;
+        positive_finite(&self.path, "pseudo_inverse.epsilon", settings.epsilon)?;
+        positive_finite(&self.path, "pseudo_inverse.lambda_max", settings.lambda_max)?;
+        let damping = Damping {
+            epsilon: settings.epsilon,
+            lambda_max: settings.lambda_max,
+        };
+        if self.solver == SolverKind::PseudoInverse {
+            return Ok(Box::new(PseudoInverse::with_damping(damping)));
+        }
+        // [qp] is only read when the QP runs.
+        let qp = &self.spec.qp;
+        let settings = QpSettings {
+            rho: qp.rho,
+            hard: qp.hard,
+            fast_path: qp.fast_path,
+            max_iter: qp.max_iter,
+            time_limit: qp.time_limit,
+            ..QpSettings::default()
+        };
+        if let Err(SolverError::InvalidSetting {
+            field,
+            value,
+            expected,
+        }) = ClarabelQp::validate_settings(&settings)
+        {
+            return Err(ScenarioError::field(
+                &self.path,
+                format!("qp.{field}"),
+                format!("is {value}; {expected}"),
+            ));
+        }
+        Ok(Box::new(ClarabelQp::with_damping(settings, damping)))
+    }
+
+    /// The closed form with the scenario's damping, for the controller's safe fallback.
+    fn fallback(&self) -> PseudoInverse {
+        let settings = &self.spec.pseudo_inverse;
+        PseudoInverse::with_damping(Damping {
+            epsilon: settings.epsilon,
+            lambda_max: settings.lambda_max,
+        })
+    }
+}
+
+/// Whether `name` can be an output folder's name under `out/`: one plain path component.
+fn check_folder_name(name: &str) -> Result<(), &'static str> {
+    if name.trim().is_empty() {
+        Err("is empty; a scenario name becomes its output folder")
+    } else if name.contains(['/', '\\', '\0']) {
+        Err("contains a path separator; a scenario name becomes one output folder")
+    } else if name.starts_with('.') {
+        Err("starts with `.` (`..` would leave the output folder, `.x` would hide it)")
+    } else if name.chars().any(char::is_control) {
+        Err("contains a control character")
+    } else {
+        Ok(())
+    }
+}

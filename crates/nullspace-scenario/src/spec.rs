@@ -1,0 +1,364 @@
+//! The scenario file as written: the serde types of every table and field.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use nullspace_solvers::{Damping, QpSettings};
+use serde::Deserialize;
+
+/// A number, or an expression string such as `"-29*pi/36"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum Scalar {
+    /// A plain number.
+    Number(f64),
+    /// An expression (constants `pi`, `tau`).
+    Expression(String),
+}
+
+/// The scenario file as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name (default: the file stem).
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Robot manifest (`robot.toml`) or bare URDF, relative to the scenario file.
+    pub robot: PathBuf,
+    /// Tip link: required for a bare URDF robot, replaces the manifest's for a `robot.toml`.
+    pub tip_link: Option<String>,
+    /// Base link: default the URDF root for a bare URDF, replaces the manifest's for a `robot.toml`.
+    pub base_link: Option<String>,
+    /// Run length in seconds.
+    pub duration: f64,
+    /// Control period `T0` in seconds.
+    pub period: f64,
+    /// Most control steps `duration / period` may come to (default
+    /// [`DEFAULT_MAX_STEPS`](nullspace_sim::DEFAULT_MAX_STEPS)); every step is logged in memory.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
+    /// `design`, `euler` or `exact`.
+    #[serde(default = "default_plant")]
+    pub plant: String,
+    /// `pseudo-inverse`.
+    #[serde(default = "default_solver")]
+    pub solver: String,
+    /// The tracking task.
+    pub task: TaskSpec,
+    /// Initial state.
+    pub initial: InitialSpec,
+    /// Secondary objectives.
+    #[serde(default)]
+    pub objectives: Vec<ObjectiveSpec>,
+    /// Static obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Collision constraints for the QP.
+    #[serde(default)]
+    pub collision: CollisionConstraintSpec,
+    /// Limit handling.
+    #[serde(default)]
+    pub limits: LimitSpec,
+    /// Actuator model between command and plant.
+    #[serde(default)]
+    pub actuator: ActuatorSpec,
+    /// Faults injected by the simulation (docs/faults.md); absent: none.
+    pub faults: Option<super::FaultsSpec>,
+    /// Input weights `M` by input name (default 1).
+    #[serde(default)]
+    pub input_weights: BTreeMap<String, f64>,
+    /// Settings of the pseudo-inverse solver.
+    #[serde(default)]
+    pub pseudo_inverse: PseudoInverseSpec,
+    /// Settings of the QP solver.
+    #[serde(default)]
+    pub qp: QpSpec,
+}
+
+fn default_max_steps() -> usize {
+    nullspace_sim::DEFAULT_MAX_STEPS
+}
+
+fn default_plant() -> String {
+    "exact".into()
+}
+
+fn default_solver() -> String {
+    "pseudo-inverse".into()
+}
+
+/// `[task]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// `position` (3 rows) or `pose` (6 rows).
+    pub kind: String,
+    /// Diagonal of `W`: one value, or one per row, each in (0, 1).
+    pub gains: Vec<f64>,
+    /// The desired trajectory.
+    pub trajectory: TrajectorySpec,
+}
+
+/// `[task.trajectory]`: per-axis expressions of `t`, or waypoints.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// `x(t)`.
+    pub x: Option<Scalar>,
+    /// `y(t)`.
+    pub y: Option<Scalar>,
+    /// `z(t)`.
+    pub z: Option<Scalar>,
+    /// `roll(t)` (pose tasks).
+    pub roll: Option<Scalar>,
+    /// `pitch(t)`.
+    pub pitch: Option<Scalar>,
+    /// `yaw(t)`.
+    pub yaw: Option<Scalar>,
+    /// Timed waypoints instead of expressions.
+    pub waypoints: Option<Vec<WaypointSpec>>,
+}
+
+/// One waypoint.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointSpec {
+    /// Time in seconds.
+    pub t: f64,
+    /// Position.
+    pub position: [Scalar; 3],
+    /// Orientation (roll, pitch, yaw), for pose tasks.
+    pub rpy: Option<[Scalar; 3]>,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Coordinates in the robot's order (numbers or expressions).
+    pub q: Vec<Scalar>,
+}
+
+/// `[[objectives]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ObjectiveSpec {
+    /// `v0 = H (q_d - q)` on the named coordinates.
+    Posture {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Desired values by coordinate name.
+        targets: BTreeMap<String, Scalar>,
+        /// Gains `H_i` by coordinate name (default 1).
+        #[serde(default)]
+        gains: BTreeMap<String, f64>,
+    },
+    /// `v0 = gain * grad w(q)` on the arm joints.
+    Manipulability {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Gain on the gradient.
+        #[serde(default = "one")]
+        gain: f64,
+    },
+    /// A smooth push away from joint position limits.
+    JointLimits {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Push at a limit (rad/s).
+        #[serde(default = "one")]
+        gain: f64,
+        /// Half-width of the quiet middle band, as a fraction of the half range.
+        #[serde(default = "half")]
+        threshold: f64,
+    },
+    /// The paper's platform obstacle avoidance `[u_obs, w_obs]`.
+    PlatformAvoidance {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// `k_u` (m/s).
+        #[serde(default = "one")]
+        linear_gain: f64,
+        /// `k_w` (rad/s).
+        #[serde(default = "one")]
+        angular_gain: f64,
+        /// Distance (m) below which obstacles are felt.
+        influence_distance: f64,
+        /// Distance (m) to keep.
+        #[serde(default)]
+        safety_distance: f64,
+    },
+    /// Repulsion of every robot body through its closest point's Jacobian.
+    BodyRepulsion {
+        /// Weight of the objective in the sum.
+        #[serde(default = "one")]
+        weight: f64,
+        /// Push (m/s) at the safety distance.
+        #[serde(default = "one")]
+        gain: f64,
+        /// Distance (m) below which obstacles are felt.
+        influence_distance: f64,
+        /// Distance (m) to keep.
+        #[serde(default)]
+        safety_distance: f64,
+    },
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+/// `[[obstacles]]`: static obstacles.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A vertical cylinder standing on the floor.
+    Cylinder {
+        /// Name (default `obstacle N`).
+        name: Option<String>,
+        /// Axis position `(x, y)` on the floor (m).
+        position: [f64; 2],
+        /// Radius (m).
+        radius: f64,
+        /// Height (m).
+        #[serde(default = "one")]
+        height: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Name.
+        name: Option<String>,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A box.
+    Box {
+        /// Name.
+        name: Option<String>,
+        /// Centre (m).
+        center: [f64; 3],
+        /// Side lengths (m).
+        size: [f64; 3],
+        /// Orientation roll, pitch, yaw (rad).
+        #[serde(default)]
+        rpy: [f64; 3],
+    },
+}
+
+/// `[collision]`: velocity-damper constraints for the QP (the closed form reports breaks).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CollisionConstraintSpec {
+    /// Add one row per robot body and obstacle.
+    pub enabled: bool,
+    /// Distance (m) below which a pair gets an active row.
+    pub influence_distance: f64,
+    /// Distance (m) that may not be crossed.
+    pub safety_distance: f64,
+    /// Largest approach speed `xi` (m/s).
+    pub gain: f64,
+}
+
+impl Default for CollisionConstraintSpec {
+    fn default() -> Self {
+        CollisionConstraintSpec {
+            enabled: false,
+            influence_distance: 0.3,
+            safety_distance: 0.02,
+            gain: 0.5,
+        }
+    }
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[limits]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitSpec {
+    /// Gain `g` in (0, 1] turning position limits into velocity bounds.
+    #[serde(default = "one")]
+    pub position_gain: f64,
+    /// Acceleration limits by input name (m/s^2 or rad/s^2), for drives that cannot jump.
+    #[serde(default)]
+    pub acceleration: BTreeMap<String, f64>,
+}
+
+impl Default for LimitSpec {
+    fn default() -> Self {
+        LimitSpec {
+            position_gain: 1.0,
+            acceleration: BTreeMap::new(),
+        }
+    }
+}
+
+/// `[qp]`: settings of the Clarabel QP solver; absent fields keep their defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct QpSpec {
+    /// Weight of the task slack.
+    pub rho: f64,
+    /// No slack: report an impossible task instead of relaxing it.
+    pub hard: bool,
+    /// Answer with the closed form when it satisfies every bound.
+    pub fast_path: bool,
+    /// Interior-point iteration limit.
+    pub max_iter: u32,
+    /// Time limit per solve, seconds.
+    pub time_limit: f64,
+}
+
+impl Default for QpSpec {
+    fn default() -> Self {
+        let d = QpSettings::default();
+        QpSpec {
+            rho: d.rho,
+            hard: d.hard,
+            fast_path: d.fast_path,
+            max_iter: d.max_iter,
+            time_limit: d.time_limit,
+        }
+    }
+}
+
+/// `[actuator]`.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Clip commands at the velocity limits before the plant.
+    #[serde(default)]
+    pub saturate: bool,
+    /// First-order lag time constant in seconds.
+    pub time_constant: Option<f64>,
+}
+
+/// `[pseudo_inverse]`; absent fields keep their defaults.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PseudoInverseSpec {
+    /// Singular value below which damping starts.
+    pub epsilon: f64,
+    /// Damping at an exact singularity.
+    pub lambda_max: f64,
+}
+
+impl Default for PseudoInverseSpec {
+    fn default() -> Self {
+        let d = Damping::default();
+        PseudoInverseSpec {
+            epsilon: d.epsilon,
+            lambda_max: d.lambda_max,
+        }
+    }
+}

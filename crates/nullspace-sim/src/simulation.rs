@@ -1,0 +1,289 @@
+//! Closed-loop simulation: controller, trajectory and plant stepped together, logged.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use nalgebra::{DMatrix, Vector6};
+use nullspace_kinematics::{Configuration, KinematicsData};
+use nullspace_objectives::{CollisionData, CollisionModel};
+use nullspace_solvers::Manipulability;
+
+use crate::log::{ExtraColumns, StepRecord};
+use crate::{
+    Actuator, FaultInjector, Faults, Plant, PlantKind, SimError, SimulationLog, Trajectory,
+};
+use nullspace_control::{ControlError, TaskKind, TrackingController};
+
+/// A closed-loop run: `duration / T0` control periods from `q0`.
+///
+/// Step `k` samples `h_d(k T0)` and `h_d((k+1) T0)`, asks the controller for `v(k)` and lets
+/// the plant move under it for one period. Row `k` of the log holds the state at step `k` and
+/// the input applied from `k` to `k + 1`; the last row is the final state with the command the
+/// controller would apply next.
+///
+/// With [`inject_faults`](Self::inject_faults) the harness stands between plant and
+/// controller: the controller gets the measured state, the drives get the delivered command,
+/// the plant integrates over a jittered period. The log keeps the motion (what the plant
+/// did) in `q`, `h` and `e`, the command in `v`, and the rest in its extra columns.
+pub struct Simulation {
+    controller: TrackingController,
+    trajectory: Box<dyn Trajectory>,
+    plant: Plant,
+    actuator: Actuator,
+    steps: usize,
+    manipulability: Manipulability,
+    scene: Option<(Arc<CollisionModel>, CollisionData, KinematicsData)>,
+    faults: Option<FaultHarness>,
+}
+
+/// The injector and the buffers for the true state, which the controller no longer computes.
+struct FaultHarness {
+    injector: FaultInjector,
+    truth: KinematicsData,
+    truth_jacobian: DMatrix<f64>,
+}
+
+/// How far the clearance monitor looks (m); farther obstacles read as this distance.
+pub const CLEARANCE_HORIZON: f64 = 100.0;
+
+/// The most control steps a simulation runs unless told otherwise: 1,000,000 (about 17 min
+/// of simulated time at 1 kHz). Every step is logged in memory (a few hundred bytes per step
+/// for a small robot), so the count is checked before anything is allocated.
+pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
+
+/// The number of control periods in `duration` seconds at period `period`, checked against
+/// `max_steps` before anything is allocated for them.
+///
+/// ```
+/// use nullspace_sim::step_count;
+/// assert_eq!(step_count(30.0, 0.1, 1_000).unwrap(), 300);
+/// assert!(step_count(1e9, 0.1, 1_000_000).is_err());
+/// assert!(step_count(30.0, 1e-300, usize::MAX).is_err());
+/// ```
+pub fn step_count(duration: f64, period: f64, max_steps: usize) -> Result<usize, SimError> {
+    if !(duration >= 0.0 && duration.is_finite()) {
+        return Err(SimError::InvalidDuration(duration));
+    }
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(ControlError::InvalidPeriod(period).into());
+    }
+    let steps = (duration / period).round();
+    // Compared as floats: a count past usize::MAX (period 1e-300) must not saturate into range.
+    if steps > max_steps as f64 || !steps.is_finite() {
+        return Err(SimError::TooManySteps {
+            duration,
+            period,
+            steps,
+            max_steps,
+        });
+    }
+    Ok(steps as usize)
+}
+
+impl Simulation {
+    /// A simulation of `duration` seconds, of at most [`DEFAULT_MAX_STEPS`] control periods.
+    pub fn new(
+        controller: TrackingController,
+        trajectory: Box<dyn Trajectory>,
+        plant: PlantKind,
+        actuator: Actuator,
+        q0: &[f64],
+        duration: f64,
+    ) -> Result<Self, SimError> {
+        Simulation::with_max_steps(
+            controller,
+            trajectory,
+            plant,
+            actuator,
+            q0,
+            duration,
+            DEFAULT_MAX_STEPS,
+        )
+    }
+
+    /// A simulation of `duration` seconds that may run up to `max_steps` control periods.
+    pub fn with_max_steps(
+        controller: TrackingController,
+        trajectory: Box<dyn Trajectory>,
+        plant: PlantKind,
+        actuator: Actuator,
+        q0: &[f64],
+        duration: f64,
+        max_steps: usize,
+    ) -> Result<Self, SimError> {
+        let steps = step_count(duration, controller.period(), max_steps)?;
+        if controller.task().kind() == TaskKind::Pose && !trajectory.has_orientation() {
+            return Err(SimError::MissingOrientation);
+        }
+        let plant = Plant::new(plant, controller.model().as_ref(), q0, actuator)?;
+        Ok(Simulation {
+            controller,
+            trajectory,
+            plant,
+            actuator,
+            steps,
+            manipulability: Manipulability::default(),
+            scene: None,
+            faults: None,
+        })
+    }
+
+    /// Injects `faults` into the run (validated against the robot and the period).
+    pub fn inject_faults(&mut self, faults: Faults) -> Result<(), SimError> {
+        let model = self.controller.model().clone();
+        let injector =
+            FaultInjector::new(faults, model.as_ref(), self.controller.period(), self.steps)?;
+        self.plant.set_traction(injector.traction())?;
+        self.faults = Some(FaultHarness {
+            injector,
+            truth: model.new_data(),
+            truth_jacobian: DMatrix::zeros(self.controller.task().rows(), model.nv()),
+        });
+        Ok(())
+    }
+
+    /// Logs the clearance between the robot bodies and the obstacles of `model` at every step.
+    ///
+    /// The monitor has collision data of its own, looking [`CLEARANCE_HORIZON`] out: the
+    /// controller's queries look only as far as its objectives and limits need.
+    pub fn monitor_clearance(&mut self, model: Arc<CollisionModel>) {
+        let data = CollisionData::new(&model, CLEARANCE_HORIZON);
+        let kinematics = self.controller.model().new_data();
+        self.scene = Some((model, data, kinematics));
+    }
+
+    /// Number of control periods.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &TrackingController {
+        &self.controller
+    }
+
+    /// The optional log columns this run keeps.
+    fn extra_columns(&self) -> ExtraColumns {
+        let lagged = self.actuator.time_constant.is_some_and(|tau| tau > 0.0);
+        let faults = self.faults.as_ref().map(|h| h.injector.faults());
+        ExtraColumns {
+            applied: self.actuator.saturate
+                || lagged
+                || faults.is_some_and(|f| !f.delivers_exactly()),
+            dropped: faults.is_some_and(Faults::drops_cycles),
+            measured: faults.is_some_and(|f| !f.measures_exactly()),
+            plant_time: faults.is_some_and(|f| f.period_jitter > 0.0),
+        }
+    }
+
+    /// Runs to the end; `progress(k, steps)` is called after every step.
+    pub fn run(self, mut progress: impl FnMut(usize, usize)) -> Result<SimulationLog, SimError> {
+        let steps = self.steps;
+        self.run_inspecting(|k, _| progress(k, steps))
+    }
+
+    /// Runs to the end; `inspect(k, controller)` is called after every step, when the
+    /// controller still holds step `k`'s problem (bounds included) and command.
+    pub fn run_inspecting(
+        self,
+        mut inspect: impl FnMut(usize, &TrackingController),
+    ) -> Result<SimulationLog, SimError> {
+        let extra = self.extra_columns();
+        let Simulation {
+            mut controller,
+            trajectory,
+            mut plant,
+            steps,
+            mut manipulability,
+            mut scene,
+            mut faults,
+            ..
+        } = self;
+        let model = controller.model().clone();
+        let period = controller.period();
+        let rows = controller.task().rows();
+        let settings = faults.as_ref().map(|h| h.injector.faults().clone());
+        let mut log =
+            SimulationLog::new(model.as_ref(), controller.task().kind(), period, steps + 1)
+                .with_extra(extra, settings);
+        let mut plant_time = 0.0;
+        let mut desired_next = trajectory.sample(0.0)?;
+        for k in 0..=steps {
+            let t = k as f64 * period;
+            let desired_now = desired_next;
+            desired_next = trajectory.sample((k + 1) as f64 * period)?;
+            // The design plant's own output is its true h; the others are measured by FK.
+            let plant_output = plant.measured_output().copied();
+            let (seen_q, measured) = match faults.as_mut() {
+                None => (plant.state(), plant_output),
+                Some(h) => {
+                    let measured = h
+                        .injector
+                        .measure(model.as_ref(), plant.state(), plant_output.as_ref())?
+                        .copied();
+                    (h.injector.measured_q(), measured)
+                }
+            };
+            let started = Instant::now();
+            let stepped =
+                controller.step(seen_q, measured.as_ref(), &desired_now, &desired_next)?;
+            let step_us = started.elapsed().as_secs_f64() * 1e6;
+            let (report, fallback) = (stepped.report, stepped.fallback.is_some());
+            let mut error = Vector6::zeros();
+            error.rows_mut(0, rows).copy_from_slice(stepped.error);
+            let seen_h = measured.unwrap_or(*controller.kinematics().tool());
+            log.push_measured(seen_q, &seen_h, plant_time);
+            // The log holds the motion: with faults it is no longer what the controller saw.
+            let (actual, jacobian) = match faults.as_mut() {
+                None => (seen_h, &controller.problem().jacobian),
+                Some(h) => {
+                    model.compute(plant.state(), &mut h.truth)?;
+                    h.truth_jacobian
+                        .copy_from(&h.truth.jacobian().rows(0, rows));
+                    let actual = plant_output.unwrap_or(*h.truth.tool());
+                    error = controller.task().error(&desired_now, &actual);
+                    (actual, &h.truth_jacobian)
+                }
+            };
+            // Metrics of the run, not part of the control step: computed outside its timing.
+            let manipulability = manipulability.compute(jacobian);
+            let clearance = match scene.as_mut() {
+                None => None,
+                Some((collision, data, monitor)) => {
+                    let config = Configuration::compute(model.as_ref(), plant.state(), monitor)?;
+                    data.update(collision, &config);
+                    data.clearance(collision)
+                }
+            };
+            let record = StepRecord {
+                clearance,
+                t,
+                actual: &actual,
+                desired: &desired_now,
+                report: &report,
+                error: &error,
+                fallback,
+                manipulability,
+                step_us,
+            };
+            log.push(plant.state(), controller.command(), &record);
+            let mut dropped = false;
+            if k < steps {
+                let (command, dt, kinematics) = match faults.as_mut() {
+                    None => (controller.command(), period, controller.kinematics()),
+                    Some(h) => {
+                        let dt = h.injector.integration_step(period);
+                        let command = h.injector.deliver(k, controller.command());
+                        (command, dt, &h.truth)
+                    }
+                };
+                plant.advance(model.as_ref(), kinematics, command, dt)?;
+                plant_time += dt;
+                dropped = faults.as_ref().is_some_and(|h| h.injector.dropped());
+            }
+            log.push_applied(plant.applied().as_slice(), dropped);
+            inspect(k, &controller);
+        }
+        Ok(log)
+    }
+}

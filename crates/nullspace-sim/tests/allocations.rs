@@ -1,0 +1,153 @@
+//! The control step allocates nothing after construction (docs/design.md section 7).
+//!
+//! `allocation-counter` (a dev-dependency) brings a counting global allocator into every binary
+//! that uses it: only this test file, its own test binary, so no other test shares it. It counts
+//! the allocations (a reallocation counts as one) of the calling thread only, so tests running
+//! in parallel on other threads do not disturb a count. No `unsafe` here: the workspace forbids it.
+
+mod support;
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nullspace_control::{Task, TaskKind, TrackingController};
+use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
+use nullspace_objectives::Posture;
+use nullspace_sim::{ExpressionTrajectory, Trajectory};
+use nullspace_solvers::PseudoInverse;
+use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0};
+
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    allocation_counter::measure(f).count_total
+}
+
+fn controller(model: Arc<dyn KinematicModel>, kind: TaskKind) -> TrackingController {
+    let task = Task::new(kind, &[0.9]).unwrap();
+    let mut controller =
+        TrackingController::new(model.clone(), task, 0.1, Box::new(PseudoInverse::default()))
+            .unwrap();
+    let names: Vec<String> = model.coordinate_names().iter().skip(3).cloned().collect();
+    let targets: Vec<(&str, f64, f64)> = names.iter().map(|n| (n.as_str(), 0.3, 1.0)).collect();
+    controller
+        .add_objective(
+            1.0,
+            Box::new(Posture::new(model.as_ref(), &targets).unwrap()),
+        )
+        .unwrap();
+    controller
+}
+
+#[test]
+fn akasha_step_allocates_nothing() {
+    let akasha_urdf = Robot::from_manifest(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/akasha/robot.toml"
+    ))
+    .unwrap();
+    for model in [
+        Arc::new(AkashaModel::default()) as Arc<dyn KinematicModel>,
+        Arc::new(akasha_urdf),
+    ] {
+        let mut controller = controller(model, TaskKind::Position);
+        let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
+        let q = EXPERIMENT1_Q0;
+        // The first step may size solver buffers; every later one must not allocate.
+        let target = trajectory.sample(0.0).unwrap();
+        controller.step(&q, None, &target, &target).unwrap();
+        let count = allocations_during(|| {
+            for k in 0..100 {
+                let now = trajectory.sample(k as f64 * 0.1).unwrap();
+                let next = trajectory.sample((k + 1) as f64 * 0.1).unwrap();
+                controller.step(&q, None, &now, &next).unwrap();
+            }
+        });
+        assert_eq!(count, 0, "{} allocations in 100 control steps", count);
+    }
+}
+
+#[test]
+fn pose_task_step_with_singular_damping_allocates_nothing() {
+    // AKASHA has 5 inputs for 6 pose rows: the Gram matrix is singular, so this exercises the
+    // damped path (Jacobi eigenvalues, refactorisation) as well.
+    let mut controller = controller(Arc::new(AkashaModel::default()), TaskKind::Pose);
+    let target = Isometry3::from_parts(
+        Translation3::new(0.7, 0.1, 0.4),
+        UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+    );
+    let q = [0.0, 0.0, 0.0, 0.2, 0.8, -0.9];
+    let first = controller.step(&q, None, &target, &target).unwrap();
+    assert!(first.report.damping > 0.0);
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            controller.step(&q, None, &target, &target).unwrap();
+        }
+    });
+    assert_eq!(count, 0);
+}
+
+#[test]
+fn counter_sees_allocations() {
+    let count = allocations_during(|| {
+        let v: Vec<u64> = std::hint::black_box((0..10).collect());
+        drop(v);
+    });
+    assert!(count >= 1);
+}
+
+#[test]
+fn qp_step_on_its_fast_path_allocates_nothing() {
+    let model: Arc<dyn KinematicModel> = Arc::new(AkashaModel::default());
+    let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+    let qp = nullspace_solvers::ClarabelQp::default();
+    let mut controller = TrackingController::new(model, task, 0.1, Box::new(qp)).unwrap();
+    // Far from every limit, with a nearby target: the closed form keeps every bound.
+    let q = [0.0, 0.0, 0.0, 0.0, 1.2, -1.0];
+    let target = Isometry3::from_parts(
+        Translation3::new(0.55, 0.0, 0.55),
+        UnitQuaternion::identity(),
+    );
+    let first = controller.step(&q, None, &target, &target).unwrap();
+    assert!(first.report.closed_form);
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            assert!(
+                controller
+                    .step(&q, None, &target, &target)
+                    .unwrap()
+                    .report
+                    .closed_form
+            );
+        }
+    });
+    assert_eq!(count, 0);
+}
+
+#[test]
+fn faults_add_no_allocation_per_step() {
+    use nullspace_sim::{Faults, PlantKind};
+    let faults = Faults {
+        seed: 1,
+        q_noise: vec![0.001; 6],
+        h_noise: [0.002; 3],
+        delay: 2,
+        drop_rate: 0.2,
+        drop_pattern: None,
+        period_jitter: 0.01,
+        slip: Some([0.1, 0.1]),
+    };
+    let extra = |duration: f64| {
+        let solver = || Box::new(PseudoInverse::default());
+        let clean = support::experiment1(solver(), PlantKind::Exact, duration);
+        let mut faulty = support::experiment1(solver(), PlantKind::Exact, duration);
+        faulty.inject_faults(faults.clone()).unwrap();
+        let clean = allocations_during(|| {
+            clean.run(|_, _| {}).unwrap();
+        });
+        let faulty = allocations_during(|| {
+            faulty.run(|_, _| {}).unwrap();
+        });
+        faulty as i64 - clean as i64
+    };
+    // Constant set-up (the log's extra columns, the settings it keeps), nothing per step.
+    assert_eq!(extra(1.0), extra(5.0));
+}
