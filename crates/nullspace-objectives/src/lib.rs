@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 mod collision;
+mod config;
 mod context;
 pub mod limits;
 mod objectives;
@@ -18,11 +19,13 @@ mod objectives;
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, Obstacle, ObstacleShape, Proximity,
 };
+pub use config::{BuildContext, ConstantEvaluator, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
 pub use limits::{AccelerationLimit, CollisionDamper, Limit, PositionLimit, VelocityLimit};
 pub use objectives::{
-    BodyRepulsion, Distances, JointLimitAvoidance, ManipulabilityGradient, PlatformAvoidance,
-    Posture, PostureTarget,
+    BodyRepulsion, BodyRepulsionConfig, Distances, JointLimitAvoidance, JointLimitsConfig,
+    ManipulabilityConfig, ManipulabilityGradient, ObjectiveSpec, PlatformAvoidance,
+    PlatformAvoidanceConfig, Posture, PostureConfig, PostureTarget,
 };
 
 use nalgebra::DVector;
@@ -84,6 +87,15 @@ pub enum ObjectiveError {
         value: f64,
         /// What is expected.
         expected: &'static str,
+    },
+    /// A field of an objective's config is wrong (`field` is relative to the entry, e.g.
+    /// `targets.q2`).
+    #[error("{field}: {message}")]
+    Config {
+        /// The field.
+        field: String,
+        /// What is wrong.
+        message: String,
     },
     /// Kinematics failed (wrong sizes).
     #[error(transparent)]

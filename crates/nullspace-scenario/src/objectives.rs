@@ -5,12 +5,12 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use nullspace_control::TrackingController;
 use nullspace_objectives::{
-    BodyRepulsion, CollisionDamper, CollisionModel, Distances, JointLimitAvoidance,
-    ManipulabilityGradient, Objective, Obstacle, ObstacleShape, PlatformAvoidance, Posture,
+    BuildContext, CollisionDamper, CollisionModel, Distances, ObjectiveError, Obstacle,
+    ObstacleShape,
 };
 
-use super::values::{finite, scalar};
-use super::{ObjectiveSpec, ObstacleSpec, Scenario};
+use super::values::{constant, finite};
+use super::{ObstacleSpec, Scenario};
 use crate::ScenarioError;
 
 impl Scenario {
@@ -89,91 +89,26 @@ impl Scenario {
                 ScenarioError::field(path, field, "needs [[obstacles]] in the scenario")
             })
         };
-        for (index, objective) in self.spec.objectives.iter().enumerate() {
+        let evaluate = |text: &str| constant(text, "objective");
+        let build = BuildContext {
+            robot: self.robot.as_ref(),
+            collision: scene.as_deref(),
+            constant: &evaluate,
+        };
+        for (index, spec) in self.spec.objectives.iter().enumerate() {
             let field = format!("objectives[{index}]");
-            let named =
-                |e: nullspace_objectives::ObjectiveError| ScenarioError::field(path, &field, e);
-            let (weight, built): (f64, Box<dyn Objective>) = match objective {
-                ObjectiveSpec::Posture {
-                    weight,
-                    targets,
-                    gains,
-                } => {
-                    let mut resolved = Vec::new();
-                    for (coordinate, target) in targets {
-                        let target =
-                            scalar(path, &format!("{field}.targets.{coordinate}"), target)?;
-                        let gain = gains.get(coordinate).copied().unwrap_or(1.0);
-                        finite(path, &format!("{field}.gains.{coordinate}"), gain)?;
-                        resolved.push((coordinate.as_str(), target, gain));
-                    }
-                    if let Some(name) = gains.keys().find(|k| !targets.contains_key(*k)) {
-                        return Err(ScenarioError::field(
-                            path,
-                            format!("{field}.gains.{name}"),
-                            "has a gain but no target",
-                        ));
-                    }
-                    (
-                        *weight,
-                        Box::new(Posture::new(self.robot.as_ref(), &resolved).map_err(named)?),
-                    )
-                }
-                ObjectiveSpec::Manipulability { weight, gain } => (
-                    *weight,
-                    Box::new(ManipulabilityGradient::new(*gain).map_err(named)?),
-                ),
-                ObjectiveSpec::JointLimits {
-                    weight,
-                    gain,
-                    threshold,
-                } => (
-                    *weight,
-                    Box::new(JointLimitAvoidance::new(*gain, *threshold).map_err(named)?),
-                ),
-                ObjectiveSpec::PlatformAvoidance {
-                    weight,
-                    linear_gain,
-                    angular_gain,
-                    influence_distance,
-                    safety_distance,
-                } => {
-                    let distances = Distances {
-                        influence: *influence_distance,
-                        safety: *safety_distance,
-                    };
-                    let objective = PlatformAvoidance::new(
-                        self.robot.as_ref(),
-                        scene_for(&field)?.as_ref(),
-                        distances,
-                        *linear_gain,
-                        *angular_gain,
-                    )
-                    .map_err(named)?;
-                    (*weight, Box::new(objective))
-                }
-                ObjectiveSpec::BodyRepulsion {
-                    weight,
-                    gain,
-                    influence_distance,
-                    safety_distance,
-                } => {
-                    let distances = Distances {
-                        influence: *influence_distance,
-                        safety: *safety_distance,
-                    };
-                    (
-                        *weight,
-                        Box::new(
-                            BodyRepulsion::new(scene_for(&field)?.as_ref(), distances, *gain)
-                                .map_err(named)?,
-                        ),
-                    )
-                }
+            let named = |e: ObjectiveError| match e {
+                ObjectiveError::Config {
+                    field: sub,
+                    message,
+                } => ScenarioError::field(path, format!("{field}.{sub}"), message),
+                other => ScenarioError::field(path, &field, other),
             };
-            finite(path, &format!("{field}.weight"), weight)?;
+            let config = spec.config();
+            let objective = config.build(&build).map_err(named)?;
+            finite(path, &format!("{field}.weight"), config.weight())?;
             controller
-                .add_objective(weight, built)
+                .add_objective(config.weight(), objective)
                 .map_err(|e| ScenarioError::field(path, &field, e))?;
         }
         let collision = &self.spec.collision;

@@ -6,15 +6,7 @@ use std::path::PathBuf;
 use nullspace_solvers::{Damping, QpSettings};
 use serde::Deserialize;
 
-/// A number, or an expression string such as `"-29*pi/36"`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-pub enum Scalar {
-    /// A plain number.
-    Number(f64),
-    /// An expression (constants `pi`, `tau`).
-    Expression(String),
-}
+pub use nullspace_objectives::{ObjectiveSpec, Scalar};
 
 /// The scenario file as written.
 #[derive(Debug, Clone, Deserialize)]
@@ -139,79 +131,6 @@ pub struct WaypointSpec {
 pub struct InitialSpec {
     /// Coordinates in the robot's order (numbers or expressions).
     pub q: Vec<Scalar>,
-}
-
-/// `[[objectives]]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum ObjectiveSpec {
-    /// `v0 = H (q_d - q)` on the named coordinates.
-    Posture {
-        /// Weight of the objective in the sum.
-        #[serde(default = "one")]
-        weight: f64,
-        /// Desired values by coordinate name.
-        targets: BTreeMap<String, Scalar>,
-        /// Gains `H_i` by coordinate name (default 1).
-        #[serde(default)]
-        gains: BTreeMap<String, f64>,
-    },
-    /// `v0 = gain * grad w(q)` on the arm joints.
-    Manipulability {
-        /// Weight of the objective in the sum.
-        #[serde(default = "one")]
-        weight: f64,
-        /// Gain on the gradient.
-        #[serde(default = "one")]
-        gain: f64,
-    },
-    /// A smooth push away from joint position limits.
-    JointLimits {
-        /// Weight of the objective in the sum.
-        #[serde(default = "one")]
-        weight: f64,
-        /// Push at a limit (rad/s).
-        #[serde(default = "one")]
-        gain: f64,
-        /// Half-width of the quiet middle band, as a fraction of the half range.
-        #[serde(default = "half")]
-        threshold: f64,
-    },
-    /// The paper's platform obstacle avoidance `[u_obs, w_obs]`.
-    PlatformAvoidance {
-        /// Weight of the objective in the sum.
-        #[serde(default = "one")]
-        weight: f64,
-        /// `k_u` (m/s).
-        #[serde(default = "one")]
-        linear_gain: f64,
-        /// `k_w` (rad/s).
-        #[serde(default = "one")]
-        angular_gain: f64,
-        /// Distance (m) below which obstacles are felt.
-        influence_distance: f64,
-        /// Distance (m) to keep.
-        #[serde(default)]
-        safety_distance: f64,
-    },
-    /// Repulsion of every robot body through its closest point's Jacobian.
-    BodyRepulsion {
-        /// Weight of the objective in the sum.
-        #[serde(default = "one")]
-        weight: f64,
-        /// Push (m/s) at the safety distance.
-        #[serde(default = "one")]
-        gain: f64,
-        /// Distance (m) below which obstacles are felt.
-        influence_distance: f64,
-        /// Distance (m) to keep.
-        #[serde(default)]
-        safety_distance: f64,
-    },
-}
-
-fn half() -> f64 {
-    0.5
 }
 
 /// `[[obstacles]]`: static obstacles.

@@ -66,3 +66,35 @@ impl Objective for JointLimitAvoidance {
         Ok(())
     }
 }
+
+/// `kind = "joint-limits"`: a smooth push away from joint position limits.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimitsConfig {
+    /// Weight of the objective in the sum.
+    #[serde(default = "crate::config::one")]
+    pub weight: f64,
+    /// Push at a limit (rad/s).
+    #[serde(default = "crate::config::one")]
+    pub gain: f64,
+    /// Half-width of the quiet middle band, as a fraction of the half range.
+    #[serde(default = "half")]
+    pub threshold: f64,
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+impl crate::ObjectiveConfig for JointLimitsConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, _: &crate::BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        Ok(Box::new(JointLimitAvoidance::new(
+            self.gain,
+            self.threshold,
+        )?))
+    }
+}

@@ -144,3 +144,25 @@ impl Objective for ManipulabilityGradient {
         Ok(())
     }
 }
+
+/// `kind = "manipulability"`: `v0 = gain * grad w(q)` on the arm joints.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManipulabilityConfig {
+    /// Weight of the objective in the sum.
+    #[serde(default = "crate::config::one")]
+    pub weight: f64,
+    /// Gain on the gradient.
+    #[serde(default = "crate::config::one")]
+    pub gain: f64,
+}
+
+impl crate::ObjectiveConfig for ManipulabilityConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, _: &crate::BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        Ok(Box::new(ManipulabilityGradient::new(self.gain)?))
+    }
+}

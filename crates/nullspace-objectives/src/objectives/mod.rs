@@ -6,8 +6,17 @@ mod platform;
 mod posture;
 mod repulsion;
 
-pub use joint_limits::JointLimitAvoidance;
-pub use manipulability::ManipulabilityGradient;
-pub use platform::PlatformAvoidance;
-pub use posture::{Posture, PostureTarget};
-pub use repulsion::{BodyRepulsion, Distances};
+pub use joint_limits::{JointLimitAvoidance, JointLimitsConfig};
+pub use manipulability::{ManipulabilityConfig, ManipulabilityGradient};
+pub use platform::{PlatformAvoidance, PlatformAvoidanceConfig};
+pub use posture::{Posture, PostureConfig, PostureTarget};
+pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, Distances};
+
+// The registry: one line per objective kind a scenario can name.
+crate::config::objective_registry! {
+    "posture" => Posture(PostureConfig),
+    "manipulability" => Manipulability(ManipulabilityConfig),
+    "joint-limits" => JointLimits(JointLimitsConfig),
+    "platform-avoidance" => PlatformAvoidance(PlatformAvoidanceConfig),
+    "body-repulsion" => BodyRepulsion(BodyRepulsionConfig),
+}

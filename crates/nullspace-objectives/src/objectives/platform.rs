@@ -122,3 +122,43 @@ impl Objective for PlatformAvoidance {
         Ok(())
     }
 }
+
+/// `kind = "platform-avoidance"`: the paper's platform obstacle avoidance `[u_obs, w_obs]`.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlatformAvoidanceConfig {
+    /// Weight of the objective in the sum.
+    #[serde(default = "crate::config::one")]
+    pub weight: f64,
+    /// `k_u` (m/s).
+    #[serde(default = "crate::config::one")]
+    pub linear_gain: f64,
+    /// `k_w` (rad/s).
+    #[serde(default = "crate::config::one")]
+    pub angular_gain: f64,
+    /// Distance (m) below which obstacles are felt.
+    pub influence_distance: f64,
+    /// Distance (m) to keep.
+    #[serde(default)]
+    pub safety_distance: f64,
+}
+
+impl crate::ObjectiveConfig for PlatformAvoidanceConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, ctx: &crate::BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        let distances = Distances {
+            influence: self.influence_distance,
+            safety: self.safety_distance,
+        };
+        Ok(Box::new(PlatformAvoidance::new(
+            ctx.robot,
+            ctx.collision()?,
+            distances,
+            self.linear_gain,
+            self.angular_gain,
+        )?))
+    }
+}

@@ -126,3 +126,40 @@ fn wrap_angle(angle: f64) -> f64 {
         wrapped
     }
 }
+
+/// `kind = "posture"`: `v0 = H (q_d - q)` on the named coordinates.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PostureConfig {
+    /// Weight of the objective in the sum.
+    #[serde(default = "crate::config::one")]
+    pub weight: f64,
+    /// Desired values by coordinate name (numbers or constant expressions).
+    pub targets: std::collections::BTreeMap<String, crate::Scalar>,
+    /// Gains `H_i` by coordinate name (default 1).
+    #[serde(default)]
+    pub gains: std::collections::BTreeMap<String, f64>,
+}
+
+impl crate::ObjectiveConfig for PostureConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, ctx: &crate::BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        let mut resolved = Vec::with_capacity(self.targets.len());
+        for (coordinate, target) in &self.targets {
+            let target = ctx.scalar(target, &format!("targets.{coordinate}"))?;
+            let gain = self.gains.get(coordinate).copied().unwrap_or(1.0);
+            crate::finite(gain, &format!("gains.{coordinate}"))?;
+            resolved.push((coordinate.as_str(), target, gain));
+        }
+        if let Some(name) = self.gains.keys().find(|k| !self.targets.contains_key(*k)) {
+            return Err(ObjectiveError::Config {
+                field: format!("gains.{name}"),
+                message: "has a gain but no target".into(),
+            });
+        }
+        Ok(Box::new(Posture::new(ctx.robot, &resolved)?))
+    }
+}

@@ -94,3 +94,38 @@ impl Objective for BodyRepulsion {
         Ok(())
     }
 }
+
+/// `kind = "body-repulsion"`: repulsion of every robot body through its closest point.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyRepulsionConfig {
+    /// Weight of the objective in the sum.
+    #[serde(default = "crate::config::one")]
+    pub weight: f64,
+    /// Push (m/s) at the safety distance.
+    #[serde(default = "crate::config::one")]
+    pub gain: f64,
+    /// Distance (m) below which obstacles are felt.
+    pub influence_distance: f64,
+    /// Distance (m) to keep.
+    #[serde(default)]
+    pub safety_distance: f64,
+}
+
+impl crate::ObjectiveConfig for BodyRepulsionConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, ctx: &crate::BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        let distances = Distances {
+            influence: self.influence_distance,
+            safety: self.safety_distance,
+        };
+        Ok(Box::new(BodyRepulsion::new(
+            ctx.collision()?,
+            distances,
+            self.gain,
+        )?))
+    }
+}

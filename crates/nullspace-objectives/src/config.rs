@@ -1,0 +1,116 @@
+//! Objectives as data: what a scenario's `[[objectives]]` entry says, and how it becomes an
+//! objective. Each objective's config type lives in the objective's own file; the registry in
+//! `objectives/mod.rs` lists them, one line each.
+
+use serde::Deserialize;
+
+use nullspace_kinematics::KinematicModel;
+
+#[cfg(doc)]
+use crate::Objective;
+use crate::{CollisionModel, ObjectiveError};
+
+/// A number, or an expression string such as `"-29*pi/36"` or `"1e-5"`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Scalar {
+    /// A plain number.
+    Number(f64),
+    /// An expression (constants `pi`, `tau`), evaluated by [`BuildContext::scalar`].
+    Expression(String),
+}
+
+/// Evaluates a constant expression, or says what is wrong with it.
+pub type ConstantEvaluator<'a> = &'a dyn Fn(&str) -> Result<f64, String>;
+
+/// What building an objective from its config may use: the robot, the collision model (when
+/// the scenario has obstacles) and the scenario's evaluator of constant expressions.
+#[derive(Clone, Copy)]
+pub struct BuildContext<'a> {
+    /// The robot model.
+    pub robot: &'a dyn KinematicModel,
+    /// Bodies and obstacles, when there are obstacles.
+    pub collision: Option<&'a CollisionModel>,
+    /// Evaluates constant expressions (`"2*pi/3"`); the scenario supplies exmex's.
+    pub constant: ConstantEvaluator<'a>,
+}
+
+impl BuildContext<'_> {
+    /// The value of `value`, finite, or a [`ObjectiveError::Config`] naming `field`.
+    pub fn scalar(&self, value: &Scalar, field: &str) -> Result<f64, ObjectiveError> {
+        let x = match value {
+            Scalar::Number(x) => *x,
+            Scalar::Expression(text) => {
+                (self.constant)(text).map_err(|message| ObjectiveError::Config {
+                    field: field.into(),
+                    message,
+                })?
+            }
+        };
+        finite(x, field)
+    }
+
+    /// The collision model, or an error saying that `objective` needs obstacles.
+    pub fn collision(&self) -> Result<&CollisionModel, ObjectiveError> {
+        self.collision.ok_or_else(|| ObjectiveError::Config {
+            field: "kind".into(),
+            message: "needs [[obstacles]] in the scenario".into(),
+        })
+    }
+}
+
+/// `x` if finite, else a [`ObjectiveError::Config`] naming `field`.
+pub fn finite(x: f64, field: &str) -> Result<f64, ObjectiveError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(ObjectiveError::Config {
+            field: field.into(),
+            message: format!("is {x}; it must be a finite number"),
+        })
+    }
+}
+
+/// A config that builds one kind of [`Objective`].
+pub trait ObjectiveConfig {
+    /// The objective's weight `H_i` in `v0 = sum_i H_i objective_i`.
+    fn weight(&self) -> f64;
+
+    /// Builds the objective.
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn crate::Objective>, ObjectiveError>;
+}
+
+/// Defines [`ObjectiveSpec`](crate::ObjectiveSpec): one variant per registered objective kind.
+macro_rules! objective_registry {
+    ($($kind:literal => $variant:ident($config:ty),)*) => {
+        /// One `[[objectives]]` entry of a scenario; its `kind` picks the objective.
+        #[derive(Debug, Clone, serde::Deserialize)]
+        #[serde(tag = "kind")]
+        pub enum ObjectiveSpec {
+            $(
+                #[doc = concat!("`kind = \"", $kind, "\"`")]
+                #[serde(rename = $kind)]
+                $variant($config),
+            )*
+        }
+
+        impl ObjectiveSpec {
+            /// Every registered kind, for messages and docs.
+            pub const KINDS: &'static [&'static str] = &[$($kind),*];
+
+            /// The config of this entry.
+            pub fn config(&self) -> &dyn $crate::ObjectiveConfig {
+                match self {
+                    $(ObjectiveSpec::$variant(config) => config,)*
+                }
+            }
+        }
+    };
+}
+
+pub(crate) use objective_registry;
+
+/// Serde default: 1.
+pub(crate) fn one() -> f64 {
+    1.0
+}
