@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use nalgebra::DVector;
-use nullspace::objectives::ObjectiveError;
+use nullspace::objectives::{BuildContext, ObjectiveConfig, ObjectiveError};
 use nullspace::prelude::*;
 use nullspace::solvers::SolverError;
 
@@ -31,6 +31,33 @@ impl Objective for FaceTheTool {
         let bearing = bearing.sin().atan2(bearing.cos()); // wrap to (-pi, pi]
         out[1] = self.gain * bearing; // the unicycle's turn input w
         Ok(())
+    }
+}
+
+/// Its config, as a scenario's `[[objectives]]` entry would read once the kind is registered
+/// (CONTRIBUTING.md: one file, one registry line): it deserializes itself and builds the
+/// objective.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FaceTheToolConfig {
+    weight: f64,
+    gain: f64,
+}
+
+impl ObjectiveConfig for FaceTheToolConfig {
+    fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Objective>, ObjectiveError> {
+        if ctx.robot.base_kind() != BaseKind::Unicycle {
+            return Err(ObjectiveError::Config {
+                field: "kind".into(),
+                message: "face-the-tool turns a unicycle base".into(),
+            });
+        }
+        let gain = nullspace::objectives::finite(self.gain, "gain")?;
+        Ok(Box::new(FaceTheTool { gain }))
     }
 }
 
@@ -71,7 +98,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         clipped_steps: 0,
     };
     let mut controller = TrackingController::new(robot.clone(), task, 0.1, Box::new(solver))?;
-    controller.add_objective(0.5, Box::new(FaceTheTool { gain: 1.0 }))?;
+    // From data, as a scenario entry would give it.
+    let config: FaceTheToolConfig = toml::from_str("weight = 0.5\ngain = 1.0")?;
+    let build = BuildContext {
+        robot: robot.as_ref(),
+        collision: None,
+        constant: &|text: &str| text.parse::<f64>().map_err(|e| e.to_string()),
+    };
+    controller.add_objective(config.weight(), config.build(&build)?)?;
     controller.add_objective(
         1.0,
         Box::new(Posture::new(
