@@ -20,6 +20,7 @@
 
 #[cfg(feature = "collision")]
 mod collision;
+mod config;
 mod context;
 pub mod limits;
 mod objectives;
@@ -28,13 +29,19 @@ mod objectives;
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, Obstacle, ObstacleShape, Proximity,
 };
+pub use config::{BuildContext, ConstantEvaluator, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
 #[cfg(feature = "collision")]
 pub use limits::CollisionDamper;
 pub use limits::{AccelerationLimit, Limit, PositionLimit, VelocityLimit};
 #[cfg(feature = "collision")]
-pub use objectives::{BodyRepulsion, Distances, PlatformAvoidance};
-pub use objectives::{JointLimitAvoidance, ManipulabilityGradient, Posture, PostureTarget};
+pub use objectives::{
+    BodyRepulsion, BodyRepulsionConfig, Distances, PlatformAvoidance, PlatformAvoidanceConfig,
+};
+pub use objectives::{
+    JointLimitAvoidance, JointLimitsConfig, ManipulabilityConfig, ManipulabilityGradient,
+    ObjectiveSpec, Posture, PostureConfig, PostureTarget,
+};
 
 use nalgebra::DVector;
 use nullspace_kinematics::KinematicsError;
@@ -95,6 +102,15 @@ pub enum ObjectiveError {
         value: f64,
         /// What is expected.
         expected: &'static str,
+    },
+    /// A field of an objective's config is wrong (`field` is relative to the entry, e.g.
+    /// `targets.q2`).
+    #[error("{field}: {message}")]
+    Config {
+        /// The field.
+        field: String,
+        /// What is wrong.
+        message: String,
     },
     /// Kinematics failed (wrong sizes).
     #[error(transparent)]

@@ -8,10 +8,22 @@ mod posture;
 #[cfg(feature = "collision")]
 mod repulsion;
 
-pub use joint_limits::JointLimitAvoidance;
-pub use manipulability::ManipulabilityGradient;
+pub use joint_limits::{JointLimitAvoidance, JointLimitsConfig};
+pub use manipulability::{ManipulabilityConfig, ManipulabilityGradient};
 #[cfg(feature = "collision")]
-pub use platform::PlatformAvoidance;
-pub use posture::{Posture, PostureTarget};
+pub use platform::{PlatformAvoidance, PlatformAvoidanceConfig};
+pub use posture::{Posture, PostureConfig, PostureTarget};
 #[cfg(feature = "collision")]
-pub use repulsion::{BodyRepulsion, Distances};
+pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, Distances};
+
+// The registry: one line per objective kind a scenario can name (a kind that needs a feature
+// says so with its `#[cfg]`).
+crate::config::objective_registry! {
+    "posture" => Posture(PostureConfig),
+    "manipulability" => Manipulability(ManipulabilityConfig),
+    "joint-limits" => JointLimits(JointLimitsConfig),
+    #[cfg(feature = "collision")]
+    "platform-avoidance" => PlatformAvoidance(PlatformAvoidanceConfig),
+    #[cfg(feature = "collision")]
+    "body-repulsion" => BodyRepulsion(BodyRepulsionConfig),
+}
