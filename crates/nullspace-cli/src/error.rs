@@ -6,6 +6,7 @@ use nullspace_kinematics::KinematicsError;
 
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum CliError {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]

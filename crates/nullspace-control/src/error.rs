@@ -6,6 +6,7 @@ use nullspace_solvers::SolverError;
 
 /// Why a controller, trajectory or simulation could not be built or stepped.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ControlError {
     /// Kinematics rejected a state (wrong size, NaN).
     #[error(transparent)]

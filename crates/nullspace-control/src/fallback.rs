@@ -1,11 +1,12 @@
 //! The safe command when the solver fails, and why it was sent.
 
 use nalgebra::DVector;
-use nullspace_solvers::{QpFailure, SolveReport, SolveStatus, VelocityProblem};
+use nullspace_solvers::{QpFailure, VelocityProblem};
 
 /// Why a step's command is the controller's fallback rather than the solver's answer: a
 /// policy of the controller, not something solvers know about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Fallback {
     /// The QP stopped without an answer (Clarabel's status).
     Qp(QpFailure),
@@ -23,22 +24,6 @@ impl std::fmt::Display for Fallback {
     }
 }
 
-/// The report of a stop command sent because no solver could compute a finite one.
-pub(crate) fn stop_report() -> SolveReport {
-    SolveReport {
-        status: SolveStatus::Solved,
-        iterations: 0,
-        closed_form: false,
-        damping: 0.0,
-        min_eigenvalue: f64::NAN,
-        residual_norm: f64::INFINITY,
-        slack_norm: 0.0,
-        bound_violations: 0,
-        worst_bound_violation: 0.0,
-        row_violations: 0,
-        worst_row_violation: 0.0,
-    }
-}
 
 /// The safe command when a solver fails: `v` scaled by the largest `alpha` in [0, 1] that keeps
 /// it inside `[lo, hi]` and inside the rows `G v <= h` (collision dampers), so that the

@@ -5,11 +5,12 @@ use nullspace_kinematics::Configuration;
 use nullspace_objectives::{CollisionView, ObjectiveError, StepContext};
 use nullspace_solvers::{RedundancySolver, SolveReport, SolverError};
 
-use crate::fallback::{scale_into_bounds, stop_report};
+use crate::fallback::scale_into_bounds;
 use crate::{ControlError, Fallback, TrackingController};
 
 /// What one control step produced.
 #[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
 pub struct StepOutput<'a> {
     /// The command `v(k)` to send to the drives.
     pub command: &'a DVector<f64>,
@@ -129,7 +130,7 @@ impl TrackingController {
                     Err(SolverError::Overflow { .. }) => {
                         self.command.fill(0.0);
                         reason = Fallback::Overflow;
-                        stop_report()
+                        SolveReport::uncomputed()
                     }
                     Err(invalid) => return Err(invalid.into()),
                 };

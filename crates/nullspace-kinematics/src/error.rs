@@ -7,6 +7,7 @@ use std::path::PathBuf;
 /// Every variant names the file, link, joint or field at fault, so that a user can fix their
 /// description without reading our code.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum KinematicsError {
     /// A file could not be read.
     #[error("cannot read {}: {source}", path.display())]
@@ -183,6 +184,7 @@ pub enum KinematicsError {
 
 /// What the pre-scan of a URDF's XML found wrong (see [`KinematicsError::Xml`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum XmlProblem {
     /// Elements nest deeper than the limit.
     #[error("elements nest more than {max} levels deep (real URDFs nest fewer than 10)")]

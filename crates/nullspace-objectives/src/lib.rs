@@ -33,6 +33,7 @@ use nullspace_kinematics::KinematicsError;
 
 /// Why an objective could not be built or evaluated.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ObjectiveError {
     /// A coordinate named in the objective does not exist on the robot.
     #[error(

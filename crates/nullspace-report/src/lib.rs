@@ -26,6 +26,7 @@ const PANEL_HEIGHT: u32 = 420;
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReportError {
     /// plotters failed to draw.
     #[error("drawing figure `{figure}`: {message}")]

@@ -7,6 +7,7 @@ use nullspace_sim::SimError;
 
 /// Why a scenario could not be read, checked, assembled or run.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ScenarioError {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]

@@ -8,6 +8,7 @@ use crate::{Scenario, ScenarioError};
 
 /// The body of `summary.json`.
 #[derive(Debug, Serialize)]
+#[non_exhaustive]
 pub struct Summary {
     /// Scenario name.
     pub scenario: String,

@@ -5,6 +5,7 @@ use nullspace_kinematics::KinematicsError;
 
 /// Why a trajectory, plant or simulation could not be built or run.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
     /// The controller failed (boxed: it is the largest of these errors).
     #[error(transparent)]

@@ -85,6 +85,7 @@ pub struct Clearance {
 
 /// The metrics of one run, serialised as the body of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct Metrics {
     /// Norm of the position error `|h_d - h|` (metres).
     pub tracking_error: ErrorStats,
@@ -125,6 +126,7 @@ pub struct Metrics {
 
 /// The faults of a run: their settings and counts.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
 pub struct FaultStats {
     /// The settings used.
     pub settings: Faults,

@@ -2,6 +2,7 @@
 
 /// Why a solver could not produce a command.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SolverError {
     /// A part of the problem has the wrong size.
     #[error("velocity problem: {what} is {found}, expected {expected}")]
@@ -94,6 +95,7 @@ impl SolverError {
 
 /// Every way a Clarabel solve can end without a command (its non-solved statuses).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum QpFailure {
     /// The constraints cannot all hold (hard mode with bounds that forbid the task).
     PrimalInfeasible,

@@ -2,6 +2,7 @@
 
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum SolveStatus {
     /// The answer is the optimum of the problem as posed.
     Solved,
@@ -13,6 +14,7 @@ pub enum SolveStatus {
 
 /// Facts about one solve, cheap to copy (no heap): the control step stays allocation-free.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct SolveReport {
     /// How the solve ended.
     pub status: SolveStatus,
@@ -37,4 +39,24 @@ pub struct SolveReport {
     pub row_violations: usize,
     /// Largest `G v - h` over broken rows (0 when none is).
     pub worst_row_violation: f64,
+}
+
+impl SolveReport {
+    /// The report of a command no solver computed (a caller's stop command): solved status,
+    /// no iterations, infinite residual, NaN eigenvalue, nothing broken.
+    pub fn uncomputed() -> Self {
+        SolveReport {
+            status: SolveStatus::Solved,
+            iterations: 0,
+            closed_form: false,
+            damping: 0.0,
+            min_eigenvalue: f64::NAN,
+            residual_norm: f64::INFINITY,
+            slack_norm: 0.0,
+            bound_violations: 0,
+            worst_bound_violation: 0.0,
+            row_violations: 0,
+            worst_row_violation: 0.0,
+        }
+    }
 }
