@@ -35,9 +35,11 @@
 
 #![warn(missing_docs)]
 
+pub use nalgebra;
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;
+pub use nullspace_scenario as scenario;
 pub use nullspace_sim as sim;
 pub use nullspace_solvers as solvers;
 
@@ -56,3 +58,8 @@ pub mod prelude {
         ClarabelQp, PseudoInverse, QpSettings, RedundancySolver, SolveReport, VelocityProblem,
     };
 }
+
+/// The README's library snippet, compiled and run as a doctest (`cargo test --doc -p nullspace`).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
