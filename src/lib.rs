@@ -13,6 +13,7 @@
 //! * [`control`] — the real-time tracking controller (law, objectives, limits, solver);
 //! * `sim` (feature `sim`, `nullspace-sim`) — the offline harness: trajectories, plants, faults,
 //!   simulation, logs and metrics;
+//! * `scenario` (feature `scenario`, `nullspace-scenario`) — scenario files as a library;
 //! * [`nalgebra`] — the linear algebra every signature speaks, so that your `nalgebra` is ours.
 //!
 //! ```
@@ -39,7 +40,7 @@
 //!
 //! # Cargo features
 //!
-//! Every heavy dependency sits behind a feature; all four are on by default.
+//! Every heavy dependency sits behind a feature; all five are on by default.
 //!
 //! | feature | enables | pulls |
 //! |---|---|---|
@@ -47,6 +48,7 @@
 //! | `collision` | `objectives::CollisionModel`, obstacles, `PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`, `TrackingController::set_collision_model` | parry3d-f64, glamx |
 //! | `urdf` | `kinematics::load_robot`, `Robot::from_urdf*` / `from_manifest*`, `UrdfDocument`, `RobotManifest` | urdf-rs, toml |
 //! | `sim` (implies `collision`) | `sim` (`nullspace-sim`): `Simulation`, trajectories, plants, faults, logs, metrics | exmex, rand, rand_distr |
+//! | `scenario` (implies `sim`, `urdf`, `qp`) | `scenario` (`nullspace-scenario`): scenario files read, overridden, validated, assembled and run | serde_path_to_error |
 //!
 //! Without any of them the closed form (`PseudoInverse`), the tracking controller, posture,
 //! manipulability and joint-limit objectives, velocity, position and acceleration limits,
@@ -78,6 +80,8 @@ pub use nalgebra;
 pub use nullspace_control as control;
 pub use nullspace_kinematics as kinematics;
 pub use nullspace_objectives as objectives;
+#[cfg(feature = "scenario")]
+pub use nullspace_scenario as scenario;
 #[cfg(feature = "sim")]
 pub use nullspace_sim as sim;
 pub use nullspace_solvers as solvers;
@@ -98,3 +102,8 @@ pub mod prelude {
     pub use nullspace_solvers::{ClarabelQp, QpSettings};
     pub use nullspace_solvers::{PseudoInverse, RedundancySolver, SolveReport, VelocityProblem};
 }
+
+/// The README's library snippet, compiled and run as a doctest (`cargo test --doc -p nullspace`).
+#[cfg(all(doctest, feature = "urdf"))]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
