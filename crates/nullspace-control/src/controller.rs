@@ -83,6 +83,15 @@ impl TrackingController {
             return Err(ControlError::InvalidPeriod(period));
         }
         let (m, nv) = (task.rows(), model.nv());
+        if m > nv {
+            return Err(ControlError::TaskTooLarge {
+                kind: task.kind().name(),
+                rows: m,
+                robot: model.name().to_string(),
+                inputs: nv,
+                names: model.input_names().join(", "),
+            });
+        }
         let mut controller = TrackingController {
             data: model.new_data(),
             problem: VelocityProblem::new(m, nv),
@@ -212,14 +221,13 @@ impl TrackingController {
                 expected: "one weight per input",
             });
         }
-        if let Some(&w) = weights
+        if let Some(i) = weights
             .iter()
-            .find(|w| !(**w >= MIN_WEIGHT && w.is_finite()))
+            .position(|w| !(*w >= MIN_WEIGHT && w.is_finite()))
         {
-            return Err(ControlError::InvalidParameter {
-                field: "input weight",
-                value: w,
-                expected: "weights must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite",
+            return Err(ControlError::InvalidWeight {
+                input: self.model.input_names()[i].clone(),
+                value: weights[i],
             });
         }
         self.problem.weights.copy_from_slice(weights);

@@ -20,6 +20,32 @@ pub enum ControlError {
     /// The control period is not a positive finite number.
     #[error("period T0 is {0}; it must be a positive, finite number of seconds")]
     InvalidPeriod(f64),
+    /// The task has more rows than the robot has inputs: it cannot be tracked.
+    #[error(
+        "a {kind} task has {rows} rows but robot `{robot}` has only {inputs} inputs ({names}): it cannot be tracked"
+    )]
+    TaskTooLarge {
+        /// Task kind.
+        kind: &'static str,
+        /// Task rows.
+        rows: usize,
+        /// The robot.
+        robot: String,
+        /// Its inputs.
+        inputs: usize,
+        /// Their names.
+        names: String,
+    },
+    /// An input weight is not finite or so small that `1/w` overflows.
+    #[error(
+        "input weight of `{input}` is {value}; it must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite"
+    )]
+    InvalidWeight {
+        /// The input.
+        input: String,
+        /// The weight.
+        value: f64,
+    },
     /// A tracking gain is outside (0, 1).
     #[error("task gain {index} is {value}; every gain w_i must satisfy 0 < w_i < 1")]
     InvalidGain {

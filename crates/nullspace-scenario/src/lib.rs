@@ -21,11 +21,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use nullspace_control::{Task, TaskKind, TrackingController};
+use nullspace_control::{ControlError, Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
-use nullspace_sim::{Actuator, PlantKind, Simulation, step_count};
+use nullspace_sim::{Actuator, PlantKind, SimError, Simulation, step_count};
 use nullspace_solvers::{
-    ClarabelQp, Damping, MIN_WEIGHT, PseudoInverse, QpSettings, RedundancySolver, SolverError,
+    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
 };
 
 mod error;
@@ -137,19 +137,14 @@ impl Scenario {
             };
             ScenarioError::field(path, field, format!("`{name}` {message}"))
         })?;
-        positive_finite(path, "period", spec.period)?;
-        if !(spec.duration >= 0.0 && spec.duration.is_finite()) {
-            return Err(ScenarioError::field(
-                path,
-                "duration",
-                format!(
-                    "is {}; it must be a finite, non-negative number of seconds",
-                    spec.duration
-                ),
-            ));
-        }
-        step_count(spec.duration, spec.period, spec.max_steps)
-            .map_err(|e| ScenarioError::field(path, "duration", e))?;
+        // The library checks period, duration and step count once; the field names the part.
+        step_count(spec.duration, spec.period, spec.max_steps).map_err(|e| {
+            let field = match &e {
+                SimError::Control(c) if matches!(**c, ControlError::InvalidPeriod(_)) => "period",
+                _ => "duration",
+            };
+            ScenarioError::field(path, field, e)
+        })?;
         let plant = PlantKind::from_name(&spec.plant)
             .map_err(|e| ScenarioError::field(path, "plant", e))?;
         let solver = SolverKind::from_name(&spec.solver).ok_or_else(|| {
@@ -198,25 +193,14 @@ impl Scenario {
                 ));
             }
         };
-        if kind.rows() > model.nv() {
-            return Err(ScenarioError::field(
-                path,
-                "task.kind",
-                format!(
-                    "a {} task has {} rows but robot `{}` has only {} inputs ({}): it cannot be tracked",
-                    kind.name(),
-                    kind.rows(),
-                    model.name(),
-                    model.nv(),
-                    model.input_names().join(", ")
-                ),
-            ));
-        }
         let task = Task::new(kind, &spec.task.gains)
             .map_err(|e| ScenarioError::field(path, "task.gains", e))?;
         let solver = self.solver()?;
         let mut controller = TrackingController::new(model.clone(), task, spec.period, solver)
-            .map_err(|e| ScenarioError::field(path, "period", e))?;
+            .map_err(|e| match e {
+                ControlError::TaskTooLarge { .. } => ScenarioError::field(path, "task.kind", e),
+                other => ScenarioError::field(path, "period", other),
+            })?;
         controller.set_fallback(self.fallback());
         controller
             .set_position_limit_gain(spec.limits.position_gain)
@@ -238,20 +222,16 @@ impl Scenario {
             for (name, &w) in &spec.input_weights {
                 let field = format!("input_weights.{name}");
                 let i = input_index(path, &field, model.as_ref(), name)?;
-                if !(w.is_finite() && w >= MIN_WEIGHT) {
-                    return Err(ScenarioError::field(
-                        path,
-                        field,
-                        format!(
-                            "is {w}; an input weight must be finite and at least {MIN_WEIGHT:e} (so that 1/w is finite)"
-                        ),
-                    ));
-                }
                 weights[i] = w;
             }
             controller
                 .set_input_weights(&weights)
-                .map_err(|e| ScenarioError::field(path, "input_weights", e))?;
+                .map_err(|e| match &e {
+                    ControlError::InvalidWeight { input, .. } => {
+                        ScenarioError::field(path, format!("input_weights.{input}"), &e)
+                    }
+                    _ => ScenarioError::field(path, "input_weights", &e),
+                })?;
         }
         let scene = self.add_objectives(&mut controller)?;
         let trajectory = self.trajectory(kind)?;
