@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
-use crate::commands::run::{RunOptions, RunResult, files, simulate};
+use crate::commands::run::{RunOptions, RunResult, Summary, files, simulate};
 use crate::scenario::SolverKind;
 use crate::{CliError, output};
 
@@ -26,142 +26,143 @@ pub struct CompareOptions {
     pub no_plots: bool,
 }
 
-/// One row of the table: a label, a unit and how to read the figure from a summary.
+/// One row of the table: a label, a unit and the metric it shows, read from the typed summary.
 struct Row {
     label: &'static str,
     unit: &'static str,
-    pointer: &'static str,
-    percent: bool,
+    value: fn(&Summary) -> Cell,
+}
+
+/// A value of the table, by kind (how it is printed and written to `comparison.json`).
+#[derive(Debug, Clone, Copy)]
+enum Cell {
+    /// A measured value (`None`: not applicable, such as clearance without obstacles).
+    Real(Option<f64>),
+    /// A count of steps or samples.
+    Count(usize),
+    /// A fraction shown as a percentage.
+    Share(f64),
+}
+
+impl Cell {
+    fn text(self) -> String {
+        match self {
+            Cell::Real(None) => "—".into(),
+            Cell::Count(n) => n.to_string(),
+            Cell::Share(x) => format!("{:.0}%", 100.0 * x),
+            Cell::Real(Some(0.0)) => "0".into(),
+            Cell::Real(Some(x)) if !x.is_finite() => x.to_string(),
+            Cell::Real(Some(x)) if x.abs() >= 100.0 => format!("{x:.1}"),
+            Cell::Real(Some(x)) if x.abs() >= 0.01 => format!("{x:.4}"),
+            Cell::Real(Some(x)) => format!("{x:.3e}"),
+        }
+    }
+
+    fn json(self) -> Value {
+        match self {
+            Cell::Real(None) => Value::Null,
+            Cell::Count(n) => json!(n),
+            Cell::Share(x) | Cell::Real(Some(x)) if x.is_finite() => json!(x),
+            Cell::Share(x) | Cell::Real(Some(x)) => json!(x.to_string()),
+        }
+    }
 }
 
 const ROWS: &[Row] = &[
     Row {
         label: "tracking error max",
         unit: "m",
-        pointer: "/tracking_error/max",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.tracking_error.max)),
     },
     Row {
         label: "tracking error rms",
         unit: "m",
-        pointer: "/tracking_error/rms",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.tracking_error.rms)),
     },
     Row {
         label: "tracking error final",
         unit: "m",
-        pointer: "/tracking_error/final",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.tracking_error.r#final)),
     },
     Row {
         label: "tracking error after settling",
         unit: "m",
-        pointer: "/tracking_error/max_after_settling",
-        percent: false,
+        value: |s| Cell::Real(s.metrics.tracking_error.max_after_settling),
     },
     Row {
         label: "position limit violations",
         unit: "samples",
-        pointer: "/limits/position_violations",
-        percent: false,
+        value: |s| Cell::Count(s.metrics.limits.position_violations),
     },
     Row {
         label: "worst position violation",
         unit: "m or rad",
-        pointer: "/limits/max_position_violation",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.limits.max_position_violation)),
     },
     Row {
         label: "velocity limit violations",
         unit: "samples",
-        pointer: "/limits/velocity_violations",
-        percent: false,
+        value: |s| Cell::Count(s.metrics.limits.velocity_violations),
     },
     Row {
         label: "worst velocity violation",
         unit: "m/s or rad/s",
-        pointer: "/limits/max_velocity_violation",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.limits.max_velocity_violation)),
     },
     Row {
         label: "manipulability min",
         unit: "",
-        pointer: "/manipulability/min",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.manipulability.min)),
     },
     Row {
         label: "manipulability mean",
         unit: "",
-        pointer: "/manipulability/mean",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.manipulability.mean)),
     },
     Row {
         label: "clearance min",
         unit: "m",
-        pointer: "/clearance/min",
-        percent: false,
+        value: |s| Cell::Real(s.metrics.clearance.min),
     },
     Row {
         label: "collision rows broken",
         unit: "steps",
-        pointer: "/row_violation_steps",
-        percent: false,
+        value: |s| Cell::Count(s.metrics.row_violation_steps),
     },
     Row {
         label: "step time median",
         unit: "us",
-        pointer: "/solve_time_us/median",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.solve_time_us.median)),
     },
     Row {
         label: "step time p99",
         unit: "us",
-        pointer: "/solve_time_us/p99",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.solve_time_us.p99)),
     },
     Row {
         label: "step time max",
         unit: "us",
-        pointer: "/solve_time_us/max",
-        percent: false,
+        value: |s| Cell::Real(Some(s.metrics.solve_time_us.max)),
     },
     Row {
         label: "closed-form share",
         unit: "",
-        pointer: "/closed_form_share",
-        percent: true,
+        value: |s| Cell::Share(s.metrics.closed_form_share),
     },
     Row {
         label: "task relaxed (slack) steps",
         unit: "steps",
-        pointer: "/task_relaxation/steps",
-        percent: false,
+        value: |s| Cell::Count(s.metrics.task_relaxation.steps),
     },
     Row {
         label: "fallback steps",
         unit: "steps",
-        pointer: "/fallback_steps",
-        percent: false,
+        value: |s| Cell::Count(s.metrics.fallback_steps),
     },
 ];
 
-fn cell(value: Option<&Value>, percent: bool) -> String {
-    match value {
-        None | Some(Value::Null) => "—".into(),
-        Some(Value::Number(n)) if n.is_u64() => n.to_string(),
-        Some(v) => match v.as_f64() {
-            Some(x) if percent => format!("{:.0}%", 100.0 * x),
-            Some(0.0) => "0".into(),
-            Some(x) if x.abs() >= 100.0 => format!("{x:.1}"),
-            Some(x) if x.abs() >= 0.01 => format!("{x:.4}"),
-            Some(x) => format!("{x:.3e}"),
-            None => v.to_string(),
-        },
-    }
-}
-
 /// The comparison as a Markdown table (also what is printed).
-pub fn table(summaries: &[(String, Value)]) -> String {
+pub fn table(summaries: &[(String, &Summary)]) -> String {
     let (header, rows) = table_cells(summaries);
     let mut out = String::new();
     let _ = writeln!(out, "| {} |", header.join(" | "));
@@ -173,18 +174,14 @@ pub fn table(summaries: &[(String, Value)]) -> String {
 }
 
 /// The side-by-side table as header cells and rows of cells (metric, unit, one per run).
-pub fn table_cells(summaries: &[(String, Value)]) -> (Vec<String>, Vec<Vec<String>>) {
+pub fn table_cells(summaries: &[(String, &Summary)]) -> (Vec<String>, Vec<Vec<String>>) {
     let mut header = vec!["metric".to_string(), "unit".to_string()];
     header.extend(summaries.iter().map(|(n, _)| n.clone()));
     let rows = ROWS
         .iter()
         .map(|row| {
             let mut cells = vec![row.label.to_string(), row.unit.to_string()];
-            cells.extend(
-                summaries
-                    .iter()
-                    .map(|(_, s)| cell(s.pointer(row.pointer), row.percent)),
-            );
+            cells.extend(summaries.iter().map(|(_, s)| (row.value)(s).text()));
             cells
         })
         .collect();
@@ -223,25 +220,20 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
         results.push((solver.clone(), simulate(&run)?));
     }
     let scenario = results[0].1.summary.scenario.clone();
-    let summaries: Vec<(String, Value)> = results
+    let summaries: Vec<(String, &Summary)> = results
         .iter()
-        .map(|(name, r)| {
-            (
-                name.clone(),
-                serde_json::to_value(&r.summary).unwrap_or(Value::Null),
-            )
-        })
+        .map(|(name, r)| (name.clone(), &r.summary))
         .collect();
     let markdown = table(&summaries);
     let comparison = json!({
         "scenario": scenario,
         "scenario_file": options.scenario.display().to_string(),
         "solvers": solvers,
-        "summaries": summaries.iter().map(|(n, s)| (n.clone(), s.clone())).collect::<serde_json::Map<_, _>>(),
+        "summaries": summaries.iter().map(|(n, s)| (n.clone(), serde_json::to_value(s).unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>(),
         "table": ROWS.iter().map(|row| json!({
             "metric": row.label,
             "unit": row.unit,
-            "values": summaries.iter().map(|(n, s)| (n.clone(), s.pointer(row.pointer).cloned().unwrap_or(Value::Null))).collect::<serde_json::Map<_, _>>(),
+            "values": summaries.iter().map(|(n, s)| (n.clone(), (row.value)(s).json())).collect::<serde_json::Map<_, _>>(),
         })).collect::<Vec<_>>(),
     });
     let mut all = Vec::new();

@@ -4,7 +4,6 @@ use std::path::{Path, PathBuf};
 
 use nullspace_kinematics::{KinematicModel, Primitive};
 use nullspace_report::{ReportInput, RunView};
-use serde_json::Value;
 
 use crate::CliError;
 use crate::commands::compare::table_cells;
@@ -23,14 +22,9 @@ pub fn files(
         Primitive::Cylinder { radius, .. } => Some(radius),
         _ => None,
     });
-    let summaries: Vec<(String, Value)> = runs
+    let summaries: Vec<(String, &crate::commands::run::Summary)> = runs
         .iter()
-        .map(|(label, r)| {
-            (
-                label.to_string(),
-                serde_json::to_value(&r.summary).unwrap_or(Value::Null),
-            )
-        })
+        .map(|(label, r)| (label.to_string(), &r.summary))
         .collect();
     let input = ReportInput {
         title: title.to_string(),
