@@ -313,3 +313,47 @@ impl TrackingController {
         self.collision.as_ref().map(|(_, data)| data)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TaskKind;
+    use nullspace_kinematics::AkashaModel;
+
+    #[test]
+    fn a_task_with_more_rows_than_inputs_is_refused_by_name() {
+        // AKASHA has 5 inputs; a pose task has 6 rows.
+        let task = Task::new(TaskKind::Pose, &[0.9]).unwrap();
+        let solver = Box::new(PseudoInverse::default());
+        let err = TrackingController::new(Arc::new(AkashaModel::default()), task, 0.1, solver)
+            .err()
+            .unwrap();
+        assert!(
+            matches!(
+                err,
+                ControlError::TaskTooLarge {
+                    rows: 6,
+                    inputs: 5,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("u, w, q1, q2, q3"), "{err}");
+    }
+
+    #[test]
+    fn a_bad_weight_names_its_input() {
+        let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+        let solver = Box::new(PseudoInverse::default());
+        let mut controller =
+            TrackingController::new(Arc::new(AkashaModel::default()), task, 0.1, solver).unwrap();
+        let err = controller
+            .set_input_weights(&[1.0, 1e-320, 1.0, 1.0, 1.0])
+            .unwrap_err();
+        assert!(
+            matches!(err, ControlError::InvalidWeight { ref input, .. } if input == "w"),
+            "{err}"
+        );
+    }
+}

@@ -23,10 +23,8 @@ use std::sync::Arc;
 
 use nullspace_control::{ControlError, Task, TaskKind, TrackingController};
 use nullspace_kinematics::{KinematicModel, Robot};
-use nullspace_sim::{Actuator, PlantKind, SimError, Simulation, step_count};
-use nullspace_solvers::{
-    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolverError,
-};
+use nullspace_sim::{PlantKind, SimError, Simulation, step_count};
+use nullspace_solvers::{ClarabelQp, PseudoInverse, RedundancySolver, SolverError};
 
 mod error;
 mod faults;
@@ -235,10 +233,7 @@ impl Scenario {
         }
         let scene = self.add_objectives(&mut controller)?;
         let trajectory = self.trajectory(kind)?;
-        let actuator = Actuator {
-            saturate: spec.actuator.saturate,
-            time_constant: spec.actuator.time_constant,
-        };
+        let actuator = spec.actuator;
         let mut simulation = Simulation::with_max_steps(
             controller,
             trajectory,
@@ -262,26 +257,14 @@ impl Scenario {
     }
 
     fn solver(&self) -> Result<Box<dyn RedundancySolver>, ScenarioError> {
-        let settings = &self.spec.pseudo_inverse;
-        positive_finite(&self.path, "pseudo_inverse.epsilon", settings.epsilon)?;
-        positive_finite(&self.path, "pseudo_inverse.lambda_max", settings.lambda_max)?;
-        let damping = Damping {
-            epsilon: settings.epsilon,
-            lambda_max: settings.lambda_max,
-        };
+        let damping = self.spec.pseudo_inverse;
+        positive_finite(&self.path, "pseudo_inverse.epsilon", damping.epsilon)?;
+        positive_finite(&self.path, "pseudo_inverse.lambda_max", damping.lambda_max)?;
         if self.solver == SolverKind::PseudoInverse {
             return Ok(Box::new(PseudoInverse::with_damping(damping)));
         }
         // [qp] is only read when the QP runs.
-        let qp = &self.spec.qp;
-        let settings = QpSettings {
-            rho: qp.rho,
-            hard: qp.hard,
-            fast_path: qp.fast_path,
-            max_iter: qp.max_iter,
-            time_limit: qp.time_limit,
-            ..QpSettings::default()
-        };
+        let settings = self.spec.qp;
         if let Err(SolverError::InvalidSetting {
             field,
             value,
@@ -299,11 +282,7 @@ impl Scenario {
 
     /// The closed form with the scenario's damping, for the controller's safe fallback.
     fn fallback(&self) -> PseudoInverse {
-        let settings = &self.spec.pseudo_inverse;
-        PseudoInverse::with_damping(Damping {
-            epsilon: settings.epsilon,
-            lambda_max: settings.lambda_max,
-        })
+        PseudoInverse::with_damping(self.spec.pseudo_inverse)
     }
 }
 

@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use nullspace_sim::Actuator;
 use nullspace_solvers::{Damping, QpSettings};
 use serde::Deserialize;
 
@@ -55,7 +56,7 @@ pub struct ScenarioFile {
     pub limits: LimitSpec,
     /// Actuator model between command and plant.
     #[serde(default)]
-    pub actuator: ActuatorSpec,
+    pub actuator: Actuator,
     /// Faults injected by the simulation (docs/faults.md); absent: none.
     pub faults: Option<super::FaultsSpec>,
     /// Input weights `M` by input name (default 1).
@@ -63,10 +64,10 @@ pub struct ScenarioFile {
     pub input_weights: BTreeMap<String, f64>,
     /// Settings of the pseudo-inverse solver.
     #[serde(default)]
-    pub pseudo_inverse: PseudoInverseSpec,
+    pub pseudo_inverse: Damping,
     /// Settings of the QP solver.
     #[serde(default)]
-    pub qp: QpSpec,
+    pub qp: QpSettings,
 }
 
 fn default_max_steps() -> usize {
@@ -218,66 +219,6 @@ impl Default for LimitSpec {
         LimitSpec {
             position_gain: 1.0,
             acceleration: BTreeMap::new(),
-        }
-    }
-}
-
-/// `[qp]`: settings of the Clarabel QP solver; absent fields keep their defaults.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct QpSpec {
-    /// Weight of the task slack.
-    pub rho: f64,
-    /// No slack: report an impossible task instead of relaxing it.
-    pub hard: bool,
-    /// Answer with the closed form when it satisfies every bound.
-    pub fast_path: bool,
-    /// Interior-point iteration limit.
-    pub max_iter: u32,
-    /// Time limit per solve, seconds.
-    pub time_limit: f64,
-}
-
-impl Default for QpSpec {
-    fn default() -> Self {
-        let d = QpSettings::default();
-        QpSpec {
-            rho: d.rho,
-            hard: d.hard,
-            fast_path: d.fast_path,
-            max_iter: d.max_iter,
-            time_limit: d.time_limit,
-        }
-    }
-}
-
-/// `[actuator]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActuatorSpec {
-    /// Clip commands at the velocity limits before the plant.
-    #[serde(default)]
-    pub saturate: bool,
-    /// First-order lag time constant in seconds.
-    pub time_constant: Option<f64>,
-}
-
-/// `[pseudo_inverse]`; absent fields keep their defaults.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct PseudoInverseSpec {
-    /// Singular value below which damping starts.
-    pub epsilon: f64,
-    /// Damping at an exact singularity.
-    pub lambda_max: f64,
-}
-
-impl Default for PseudoInverseSpec {
-    fn default() -> Self {
-        let d = Damping::default();
-        PseudoInverseSpec {
-            epsilon: d.epsilon,
-            lambda_max: d.lambda_max,
         }
     }
 }

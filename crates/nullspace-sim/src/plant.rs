@@ -49,7 +49,8 @@ impl PlantKind {
 
 /// Optional actuator model between the command and the plant: saturation at the velocity
 /// limits, then a first-order lag with time constant `tau` (seconds).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Actuator {
     /// Clip each input to its velocity limit before it reaches the plant.
     pub saturate: bool,

@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use nullspace_control::{Task, TaskKind, TrackingController};
-use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
+use nullspace_kinematics::{AkashaModel, BaseKind, KinematicModel, Robot, UrdfDocument};
 use nullspace_objectives::Posture;
 use nullspace_sim::{ExpressionTrajectory, Trajectory};
 use nullspace_solvers::PseudoInverse;
@@ -67,9 +67,16 @@ fn akasha_step_allocates_nothing() {
 
 #[test]
 fn pose_task_step_with_singular_damping_allocates_nothing() {
-    // AKASHA has 5 inputs for 6 pose rows: the Gram matrix is singular, so this exercises the
-    // damped path (Jacobi eigenvalues, refactorisation) as well.
-    let mut controller = controller(Arc::new(AkashaModel::default()), TaskKind::Pose);
+    // AKASHA's arm on an omnidirectional base has 6 inputs for 6 pose rows, but its two pitch
+    // joints turn about one axis: the Gram matrix is singular everywhere, so this exercises
+    // the damped path (Jacobi eigenvalues, refactorisation) as well.
+    let urdf = UrdfDocument::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/akasha/akasha.urdf"
+    ))
+    .unwrap();
+    let robot = Robot::from_urdf(&urdf, "base_link", "tool", BaseKind::Omnidirectional).unwrap();
+    let mut controller = controller(Arc::new(robot), TaskKind::Pose);
     let target = Isometry3::from_parts(
         Translation3::new(0.7, 0.1, 0.4),
         UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),

@@ -12,6 +12,11 @@ use crate::{RedundancySolver, SolveReport, SolveStatus, SolverError, VelocityPro
 /// smallest singular value `sigma` of `J M^-1/2` is below `epsilon`, zero above
 /// (the singular-region damping of Nakamura and Chiaverini). Smooth at `sigma = epsilon`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct Damping {
     /// Singular value below which damping starts (task units per unit weighted input).
     pub epsilon: f64,

@@ -16,6 +16,11 @@ use crate::{
 
 /// Settings of [`ClarabelQp`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct QpSettings {
     /// Weight `rho` of the task slack: large, so that the task dominates and the slack is used
     /// only when the bounds make the task impossible.
@@ -35,7 +40,9 @@ pub struct QpSettings {
     /// fallback. Each solve gets the whole limit (Clarabel's own clock is reset before every
     /// solve; it otherwise keeps counting its post-processing across solves).
     pub time_limit: f64,
-    /// Magnitude that stands for an infinite bound (Clarabel needs finite data).
+    /// Magnitude that stands for an infinite bound (Clarabel needs finite data); not read
+    /// from scenario files.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub unbounded: f64,
 }
 
