@@ -4,11 +4,9 @@
 mod support;
 
 use std::sync::Arc;
-use support::{EXPERIMENT1_PATH, EXPERIMENT1_Q0, experiment1_posture};
 
-use nullspace_control::{Task, TaskKind, TrackingController};
 use nullspace_kinematics::{AkashaModel, KinematicModel, Robot};
-use nullspace_sim::{Actuator, ExpressionTrajectory, PlantKind, Simulation, SimulationLog};
+use nullspace_sim::{PlantKind, SimulationLog};
 use nullspace_solvers::PseudoInverse;
 
 fn experiment1(
@@ -18,28 +16,10 @@ fn experiment1(
     gain: f64,
     duration: f64,
 ) -> SimulationLog {
-    let task = Task::new(TaskKind::Position, &[gain]).unwrap();
-    let mut controller = TrackingController::new(
-        model.clone(),
-        task,
-        period,
-        Box::new(PseudoInverse::default()),
-    )
-    .unwrap();
-    let posture = experiment1_posture(model.as_ref());
-    controller.add_objective(1.0, Box::new(posture)).unwrap();
-    let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
-    Simulation::new(
-        controller,
-        Box::new(trajectory),
-        plant,
-        Actuator::default(),
-        &EXPERIMENT1_Q0,
-        duration,
-    )
-    .unwrap()
-    .run(|_, _| {})
-    .unwrap()
+    let solver = Box::new(PseudoInverse::default());
+    support::experiment1_on(model, solver, plant, period, gain, duration)
+        .run(|_, _| {})
+        .unwrap()
 }
 
 #[test]

@@ -36,12 +36,23 @@ pub fn experiment1(
     plant: nullspace_sim::PlantKind,
     duration: f64,
 ) -> nullspace_sim::Simulation {
+    let model = std::sync::Arc::new(nullspace_kinematics::AkashaModel::default());
+    experiment1_on(model, solver, plant, 0.1, 0.9, duration)
+}
+
+/// Experiment 1 on any model of AKASHA, with period `period` and gains `W = gain I`.
+pub fn experiment1_on(
+    model: std::sync::Arc<dyn KinematicModel>,
+    solver: Box<dyn nullspace_solvers::RedundancySolver>,
+    plant: nullspace_sim::PlantKind,
+    period: f64,
+    gain: f64,
+    duration: f64,
+) -> nullspace_sim::Simulation {
     use nullspace_control::{Task, TaskKind, TrackingController};
     use nullspace_sim::{Actuator, ExpressionTrajectory, Simulation};
-    let model: std::sync::Arc<dyn KinematicModel> =
-        std::sync::Arc::new(nullspace_kinematics::AkashaModel::default());
-    let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
-    let mut controller = TrackingController::new(model.clone(), task, 0.1, solver).unwrap();
+    let task = Task::new(TaskKind::Position, &[gain]).unwrap();
+    let mut controller = TrackingController::new(model.clone(), task, period, solver).unwrap();
     let posture = experiment1_posture(model.as_ref());
     controller.add_objective(1.0, Box::new(posture)).unwrap();
     let trajectory = ExpressionTrajectory::position(EXPERIMENT1_PATH).unwrap();
