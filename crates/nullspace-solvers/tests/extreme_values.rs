@@ -19,26 +19,30 @@ fn magnitude(sign: bool, exponent: f64, zero: bool) -> f64 {
     }
 }
 
-fn entry() -> impl Strategy<Value = f64> {
-    (any::<bool>(), -300.0..300.0f64, prop::bool::weighted(0.1))
+fn entry(span: f64) -> impl Strategy<Value = f64> {
+    (any::<bool>(), -span..span, prop::bool::weighted(0.1))
         .prop_map(|(sign, exponent, zero)| magnitude(sign, exponent, zero))
 }
 
-fn entries(count: usize) -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(entry(), count)
+fn entries(count: usize, span: f64) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(entry(span), count)
 }
 
-/// Problems whose every number spans 1e-300..1e300: J, b, v0, weights, bounds, rows.
+/// Problems whose every number spans `1e-span..1e+span`: J, b, v0, weights, bounds, rows.
 fn wild_problem() -> impl Strategy<Value = VelocityProblem> {
-    (1usize..7, 1usize..10, 0usize..3).prop_flat_map(|(m, n, p)| {
+    problem_spanning(300.0)
+}
+
+fn problem_spanning(span: f64) -> impl Strategy<Value = VelocityProblem> {
+    (1usize..7, 1usize..10, 0usize..3).prop_flat_map(move |(m, n, p)| {
         (
-            entries(m * n),
-            entries(m),
-            entries(n),
-            prop::collection::vec(-300.0..300.0f64, n),
-            prop::collection::vec((-300.0..300.0f64, -300.0..300.0f64, any::<bool>()), n),
-            entries(p * n),
-            entries(p),
+            entries(m * n, span),
+            entries(m, span),
+            entries(n, span),
+            prop::collection::vec(-span..span, n),
+            prop::collection::vec((-span..span, -span..span, any::<bool>()), n),
+            entries(p * n, span),
+            entries(p, span),
         )
             .prop_map(move |(j, b, v0, weights, bounds, g, h)| {
                 let mut problem = VelocityProblem::new(m, n);
@@ -192,4 +196,60 @@ fn an_expired_time_limit_is_a_max_time_failure() {
     }
     // The default has no wall-clock limit at all.
     assert!(QpSettings::default().time_limit.is_infinite());
+}
+
+/// How many of `count` problems spanning `1e-span..1e+span` each solver answers with `Ok`.
+fn answered(span: f64, count: usize) -> (usize, usize) {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let (mut closed, mut qp) = (0, 0);
+    for _ in 0..count {
+        let problem = problem_spanning(span)
+            .new_tree(&mut runner)
+            .unwrap()
+            .current();
+        let mut v = DVector::zeros(problem.inputs());
+        closed += usize::from(PseudoInverse::default().solve(&problem, &mut v).is_ok());
+        qp += usize::from(ClarabelQp::default().solve(&problem, &mut v).is_ok());
+    }
+    (closed, qp)
+}
+
+#[test]
+fn the_properties_see_answers_not_only_errors() {
+    // The two properties above check answers only when a solver gives one: make sure that
+    // enough of their problems do, so that neither holds vacuously.
+    let (closed, qp) = answered(300.0, 400);
+    assert!(
+        closed >= 20 && qp >= 4,
+        "of 400 wild problems: {closed} closed-form, {qp} QP answers"
+    );
+}
+
+proptest! {
+    // Numbers spanning 1e-8..1e8: most problems have an answer, which must be finite and, for
+    // the closed form, meet the task wherever it reports no damping.
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn moderately_scaled_problems_get_finite_answers(problem in problem_spanning(8.0)) {
+        let mut v = DVector::zeros(problem.inputs());
+        let result = PseudoInverse::default().solve(&problem, &mut v);
+        assert_finite_or_typed("pseudo-inverse", result, &v)?;
+        let mut qp = ClarabelQp::default();
+        let result = qp.solve(&problem, &mut v);
+        assert_finite_or_typed("qp", result, &v)?;
+    }
+}
+
+#[test]
+fn moderately_scaled_problems_are_mostly_answered() {
+    // The QP refuses many of the rest with a typed error: random rows G v <= h are often
+    // infeasible together.
+    let (closed, qp) = answered(8.0, 200);
+    assert!(
+        closed >= 150 && qp >= 60,
+        "of 200 moderate problems: {closed} closed-form, {qp} QP answers"
+    );
 }
