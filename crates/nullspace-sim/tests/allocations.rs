@@ -158,3 +158,57 @@ fn faults_add_no_allocation_per_step() {
     // Constant set-up (the log's extra columns, the settings it keeps), nothing per step.
     assert_eq!(extra(1.0), extra(5.0));
 }
+
+#[test]
+fn collision_objectives_and_dampers_allocate_nothing_per_step() {
+    use nullspace_objectives::{
+        BodyRepulsion, CollisionDamper, CollisionModel, Distances, Obstacle, PlatformAvoidance,
+    };
+    // Experiment 2's set-up: the proximities are queried once per step into the controller's
+    // collision data, then read by two objectives and the damper rows.
+    let robot = Arc::new(
+        Robot::from_manifest(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../robots/akasha/robot.toml"
+        ))
+        .unwrap(),
+    );
+    let obstacles = vec![
+        Obstacle::vertical_cylinder("first", 0.6, -0.9, 0.1, 0.15),
+        Obstacle::vertical_cylinder("second", 1.2, -1.1, 0.1, 0.15),
+    ];
+    let collision = Arc::new(CollisionModel::new(robot.as_ref(), obstacles).unwrap());
+    let model: Arc<dyn KinematicModel> = robot.clone();
+    let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+    let mut controller =
+        TrackingController::new(model, task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+    controller.set_collision_model(collision.clone()).unwrap();
+    let distances = Distances {
+        influence: 1.5,
+        safety: 0.05,
+    };
+    let platform = PlatformAvoidance::new(robot.as_ref(), &collision, distances, 0.2, 8.0);
+    controller
+        .add_objective(1.0, Box::new(platform.unwrap()))
+        .unwrap();
+    let repulsion = BodyRepulsion::new(&collision, distances, 1.0).unwrap();
+    controller.add_objective(1.0, Box::new(repulsion)).unwrap();
+    let damper = CollisionDamper::new(&collision, distances, 0.5).unwrap();
+    controller.add_limit(Box::new(damper)).unwrap();
+    let q = [0.0, -1.0, 0.0, 0.0, 0.8, -0.9];
+    let target = Isometry3::translation(0.6, -1.0, 0.45);
+    controller.step(&q, None, &target, &target).unwrap();
+    assert!(
+        !controller
+            .collision_data()
+            .unwrap()
+            .proximities()
+            .is_empty()
+    );
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            controller.step(&q, None, &target, &target).unwrap();
+        }
+    });
+    assert_eq!(count, 0, "{count} allocations in 100 steps with collisions");
+}
