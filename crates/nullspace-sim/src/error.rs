@@ -103,14 +103,15 @@ impl From<ControlError> for SimError {
     }
 }
 
-/// A number as a person reads it: plain in the usual range, with an exponent outside it
+/// A number as a person reads it, and as `trajectory.csv` writes it: Rust's shortest
+/// round-trip form, plain in the usual range (1e-7 to 1e16) and with an exponent outside it
 /// (`1e-300`, not three hundred zeros).
 pub(crate) struct Readable(pub(crate) f64);
 
 impl std::fmt::Display for Readable {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let x = self.0;
-        if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        if x == 0.0 || !x.is_finite() || (1e-7..1e16).contains(&x.abs()) {
             write!(f, "{x}")
         } else {
             write!(f, "{x:e}")

@@ -344,16 +344,11 @@ impl SimulationLog {
     }
 }
 
-/// Writes `x` in the shortest form that reads back to the same `f64`: plain decimals in the
-/// usual range (as before), `1e160` and `1.5e-9` outside it, where plain decimals would spell
-/// out every zero.
+/// Writes `x` as [`Readable`](crate::error::Readable) does: shortest round-trip form, with an
+/// exponent only for extreme values.
 fn write_number(out: &mut String, x: f64) -> std::fmt::Result {
     use std::fmt::Write as _;
-    if x == 0.0 || !x.is_finite() || (1e-7..1e16).contains(&x.abs()) {
-        write!(out, "{x}")
-    } else {
-        write!(out, "{x:e}")
-    }
+    write!(out, "{}", crate::error::Readable(x))
 }
 
 #[cfg(test)]
