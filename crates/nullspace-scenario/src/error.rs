@@ -63,7 +63,7 @@ impl From<KinematicsError> for ScenarioError {
 }
 
 impl ScenarioError {
-    pub(crate) fn control(path: &std::path::Path, source: impl Into<SimError>) -> Self {
+    pub(crate) fn simulation(path: &std::path::Path, source: impl Into<SimError>) -> Self {
         ScenarioError::Simulation {
             path: path.to_path_buf(),
             source: Box::new(source.into()),

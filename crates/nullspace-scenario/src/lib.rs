@@ -243,7 +243,7 @@ impl Scenario {
             spec.duration,
             spec.max_steps,
         )
-        .map_err(|source| ScenarioError::control(path, source))?;
+        .map_err(|source| ScenarioError::simulation(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
             simulation.monitor_clearance(scene);
         }

@@ -47,7 +47,7 @@ impl Scenario {
         let task = simulation.controller().task().clone();
         let log = simulation
             .run(progress)
-            .map_err(|source| ScenarioError::control(&self.path, source))?;
+            .map_err(|source| ScenarioError::simulation(&self.path, source))?;
         let max_gain = task.gains().rows(0, task.rows()).max();
         let metrics = Metrics::from_log(&log, self.robot.limits(), max_gain);
         let summary = Summary {
