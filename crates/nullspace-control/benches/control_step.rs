@@ -48,6 +48,7 @@ fn bench_step(c: &mut Criterion, case: Case<'_>, solver: Box<dyn RedundancySolve
                 .step(std::hint::black_box(q), None, &target, &next)
                 .unwrap()
                 .report
+                .status
         })
     });
 }

@@ -211,6 +211,7 @@ fn bench_case(c: &mut Criterion, case: &Case<'_>, levels: usize, solver: Solver)
                 .step_tasks(std::hint::black_box(q), None, &targets)
                 .unwrap()
                 .report
+                .status
         })
     });
 }

@@ -8,7 +8,9 @@ use nullspace_objectives::tasks::{Frame, FrameTask};
 use nullspace_objectives::{AccelerationLimit, Limit, Objective, PositionLimit, VelocityLimit};
 #[cfg(feature = "collision")]
 use nullspace_objectives::{CollisionData, CollisionModel};
-use nullspace_solvers::{MIN_WEIGHT, PseudoInverse, RedundancySolver, VelocityProblem};
+use nullspace_solvers::{
+    MIN_WEIGHT, PseudoInverse, RedundancySolver, SolveReport, VelocityProblem,
+};
 
 use crate::stack::{StackEntry, TaskStack, TaskStatus};
 use crate::{ControlError, Task, TaskKind};
@@ -66,6 +68,8 @@ pub struct TrackingController {
     pub(crate) objective_velocity: DVector<f64>,
     pub(crate) command: DVector<f64>,
     pub(crate) previous_command: DVector<f64>,
+    /// The report of the last step.
+    pub(crate) report: SolveReport,
 }
 
 impl TrackingController {
@@ -137,6 +141,7 @@ impl TrackingController {
             objective_velocity: DVector::zeros(nv),
             command: DVector::zeros(nv),
             previous_command: DVector::zeros(nv),
+            report: SolveReport::uncomputed(),
             model,
             task: None,
             stack,
@@ -241,13 +246,14 @@ impl TrackingController {
             limit,
         };
         self.limits.push(block);
-        self.resize_rows();
-        Ok(())
+        self.resize_rows()
     }
 
-    fn resize_rows(&mut self) {
+    /// Sizes the problem's rows for the limits, and checks the shape once (a step does not).
+    fn resize_rows(&mut self) -> Result<(), ControlError> {
         let total = self.limits.iter().map(|l| l.bounds.len()).sum();
         self.problem.set_constraint_rows(total);
+        Ok(self.problem.validate_shape()?)
     }
 
     /// Sets the input weights `M` of `1/2 (v - v0)^T M (v - v0)` (default ones).
@@ -308,8 +314,7 @@ impl TrackingController {
                     bounds: DVector::zeros(limit.rows()),
                     limit,
                 };
-                self.resize_rows();
-                Ok(())
+                self.resize_rows()
             }
             None => self.add_limit(limit),
         }

@@ -84,6 +84,8 @@ pub(crate) struct TaskStack {
     levels: Vec<usize>,
     /// Level index (0-based) of each task.
     level_of: Vec<usize>,
+    /// Whether each task is the only one of its level.
+    alone: Vec<bool>,
     pub(crate) errors: DVector<f64>,
     pub(crate) statuses: Vec<TaskStatus>,
     pub(crate) rows: usize,
@@ -201,6 +203,10 @@ impl TaskStack {
                 ),
             });
         }
+        let alone = level_of
+            .iter()
+            .map(|l| level_of.iter().filter(|o| *o == l).count() == 1)
+            .collect();
         let statuses = tasks
             .iter()
             .map(|t| TaskStatus {
@@ -217,6 +223,7 @@ impl TaskStack {
             order,
             levels,
             level_of,
+            alone,
             errors: DVector::zeros(offset),
             statuses,
             rows: offset,
@@ -275,30 +282,40 @@ impl TaskStack {
         Ok(())
     }
 
-    /// Each task's status for the command `v` that answered `problem`.
+    /// Each task's status for the command `v` that answered `problem`. When `v` is the
+    /// solver's answer (`solved`), a task alone in its level takes its residual from the
+    /// solver's level report (the same `|J_t v - b_t|`); other tasks get theirs computed.
     pub(crate) fn assess(
         &mut self,
         problem: &VelocityProblem,
         v: &DVector<f64>,
         report: &SolveReport,
+        solved: bool,
     ) {
         let levels = report.levels.as_slice();
+        let (m, v) = (problem.task_rows(), v.as_slice());
+        let (jacobian, b) = (
+            problem.jacobian.as_slice(),
+            problem.task_velocity.as_slice(),
+        );
         for (i, task) in self.tasks.iter().enumerate() {
-            let (offset, rows) = (task.offset, task.task.rows());
-            let mut residual = 0.0;
-            let mut velocity = 0.0;
-            for k in offset..offset + rows {
-                let row = problem.jacobian.row(k);
-                let jv: f64 = row.iter().zip(v.iter()).map(|(a, b)| a * b).sum();
-                let r = jv - problem.task_velocity[k];
-                residual += r * r;
-                velocity += problem.task_velocity[k] * problem.task_velocity[k];
-            }
-            let (residual, velocity) = (residual.sqrt(), velocity.sqrt());
+            let rows = task.offset..task.offset + task.task.rows();
             let level = levels.get(self.level_of[i]);
+            let velocity = norm(&b[rows.clone()]);
+            let residual = match level {
+                Some(level) if solved && self.alone[i] => level.residual_norm,
+                _ => {
+                    let mut squares = 0.0;
+                    for k in rows.clone() {
+                        let jv: f64 = (0..v.len()).map(|j| jacobian[k + j * m] * v[j]).sum();
+                        squares += (jv - b[k]) * (jv - b[k]);
+                    }
+                    squares.sqrt()
+                }
+            };
             self.statuses[i] = TaskStatus {
                 priority: task.priority,
-                error_norm: self.errors.rows(offset, rows).norm(),
+                error_norm: norm(&self.errors.as_slice()[rows]),
                 residual_norm: residual,
                 met: residual <= LEVEL_TOLERANCE * (1.0 + velocity),
                 projected_min_singular_value: level
@@ -318,4 +335,9 @@ impl TaskStack {
     pub(crate) fn by_priority(&self) -> &[usize] {
         &self.order
     }
+}
+
+/// Euclidean norm of a few values.
+fn norm(values: &[f64]) -> f64 {
+    values.iter().map(|x| x * x).sum::<f64>().sqrt()
 }

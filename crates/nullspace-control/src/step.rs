@@ -19,7 +19,7 @@ pub struct StepOutput<'a> {
     pub command: &'a DVector<f64>,
     /// The solver's report on it (of the fallback closed form when [`fallback`](Self::fallback)
     /// is set).
-    pub report: SolveReport,
+    pub report: &'a SolveReport,
     /// The task error `e(k) = h_d(k) - h(k)`, one entry per task row (3 for a position task, 6
     /// for a pose task: position, then the rotation vector of `R_d R^T`); for a stack, every
     /// task's rows in priority order ([`TrackingController::task_error`] has them by task).
@@ -134,9 +134,26 @@ impl TrackingController {
                 .copy_from(&block.bounds);
             offset += count;
         }
+        // The shape was checked when it was built; a step checks what the limits wrote (the
+        // tasks and objectives checked theirs), and a failed solve is looked into below.
+        let rows_finite = finite(self.problem.constraint_matrix.as_slice())
+            & finite(self.problem.constraint_bound.as_slice());
+        if !(bounds_hold(&self.problem) && rows_finite) {
+            self.problem.validate()?;
+        }
 
-        let (report, fallback) = match self.solver.solve(&self.problem, &mut self.command) {
-            Ok(report) => (report, None),
+        let solved = self
+            .solver
+            .solve_shape_validated(&self.problem, &mut self.command);
+        if solved.is_err() {
+            // Name the value at fault when it was non-finite data and not the solver.
+            self.problem.validate()?;
+        }
+        let fallback = match solved {
+            Ok(report) => {
+                self.report = report;
+                None
+            }
             Err(failure) if failure.is_solver_failure() => {
                 let (mut reason, iterations) = match failure {
                     SolverError::QpFailed { status, iterations } => {
@@ -161,17 +178,37 @@ impl TrackingController {
                 report.worst_bound_violation = 0.0;
                 report.closed_form = false;
                 report.iterations = iterations;
-                (report, Some(reason))
+                self.report = report;
+                Some(reason)
             }
             Err(other) => return Err(other.into()),
         };
-        self.stack.assess(&self.problem, &self.command, &report);
+        self.stack.assess(
+            &self.problem,
+            &self.command,
+            &self.report,
+            fallback.is_none(),
+        );
         Ok(StepOutput {
             command: &self.command,
-            report,
+            report: &self.report,
             error: &self.stack.errors.as_slice()[..rows],
             tasks: &self.stack.statuses,
             fallback,
         })
     }
+}
+
+/// Whether every `lo_i <= hi_i` (false for a NaN bound).
+fn bounds_hold(problem: &nullspace_solvers::VelocityProblem) -> bool {
+    let (lower, upper) = (problem.lower.as_slice(), problem.upper.as_slice());
+    lower
+        .iter()
+        .zip(upper)
+        .fold(true, |ok, (&lo, &hi)| ok & (lo <= hi))
+}
+
+/// Whether every value is finite (branch-free over the whole slice: the valid case is common).
+fn finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, x| ok & x.is_finite())
 }

@@ -138,6 +138,7 @@ fn bench_steps(c: &mut Criterion, solver: Solver) {
                     .step(black_box(q), None, &now, &next)
                     .unwrap()
                     .report
+                    .status
             })
         });
     }

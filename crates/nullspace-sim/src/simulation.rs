@@ -312,7 +312,7 @@ impl Simulation {
             let started = Instant::now();
             let stepped = controller.step_tasks(seen_q, measured.as_ref(), &targets)?;
             let step_us = started.elapsed().as_secs_f64() * 1e6;
-            let (report, fallback) = (stepped.report, stepped.fallback.is_some());
+            let (report, fallback) = (*stepped.report, stepped.fallback.is_some());
             let mut error = Vector6::zeros();
             let seen_h = if stack {
                 // A stack logs its first level-1 task as h, h_d and e, by its axes.

@@ -26,6 +26,7 @@ pub mod dense;
 #[cfg(feature = "qp")]
 mod dual_active_set;
 mod error;
+mod fixed_closed_form;
 mod hierarchy;
 #[cfg(feature = "qp")]
 mod polish;
@@ -64,6 +65,21 @@ pub trait RedundancySolver: Send {
         problem: &VelocityProblem,
         v: &mut DVector<f64>,
     ) -> Result<SolveReport, SolverError>;
+
+    /// Solves `problem` as [`solve`](Self::solve) does, for a caller that checked
+    /// [`VelocityProblem::validate_shape`] when it last changed the problem's sizes, levels or
+    /// weights (a controller that built the problem itself), so that a step need not check them
+    /// again. The values (`J`, `b`, `v0`, the bounds, `G`, `h`) may go unchecked up front by a
+    /// solver that never hands back a non-finite command from non-finite data: it fails with
+    /// [`SolverError::Overflow`] instead, and the caller runs [`VelocityProblem::validate`] after a
+    /// failure to name the value at fault. By default the same as `solve`.
+    fn solve_shape_validated(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
+        self.solve(problem, v)
+    }
 }
 
 /// Manipulability `w = sqrt(det(J J^T))` of m x n Jacobians, with its own scratch space.

@@ -160,6 +160,23 @@ impl VelocityProblem {
 
     /// Checks sizes, finiteness, weights and bounds, naming the part at fault.
     pub fn validate(&self) -> Result<(), SolverError> {
+        self.validate_shape()?;
+        finite("Jacobian J (column-major)", self.jacobian.as_slice())?;
+        finite("task velocity b", self.task_velocity.as_slice())?;
+        finite("preferred velocity v0", self.preferred.as_slice())?;
+        finite(
+            "constraint matrix G (column-major)",
+            self.constraint_matrix.as_slice(),
+        )?;
+        finite("constraint bound h", self.constraint_bound.as_slice())?;
+        self.validate_bounds()
+    }
+
+    /// Checks what changes only with the problem's shape and settings, not from step to step:
+    /// sizes, levels, input weights and task weights. A caller that checked these once and since
+    /// changed only `J`, `b`, `v0`, the bounds, `G` and `h` may use
+    /// [`RedundancySolver::solve_shape_validated`](crate::RedundancySolver::solve_shape_validated).
+    pub fn validate_shape(&self) -> Result<(), SolverError> {
         let (m, n) = self.jacobian.shape();
         let vector_len = |what, v: &DVector<f64>, expected: usize| {
             if v.len() == expected {
@@ -193,14 +210,6 @@ impl VelocityProblem {
                 ),
             });
         }
-        finite("Jacobian J (column-major)", self.jacobian.as_slice())?;
-        finite("task velocity b", self.task_velocity.as_slice())?;
-        finite("preferred velocity v0", self.preferred.as_slice())?;
-        finite(
-            "constraint matrix G (column-major)",
-            self.constraint_matrix.as_slice(),
-        )?;
-        finite("constraint bound h", self.constraint_bound.as_slice())?;
         let valid_weight = |w: f64| w.is_finite() && w >= MIN_WEIGHT;
         let weights_ok = self
             .weights
@@ -227,6 +236,11 @@ impl VelocityProblem {
                 value: self.task_weights[index],
             });
         }
+        Ok(())
+    }
+
+    /// Checks that no lower bound is above its upper bound (nor NaN).
+    fn validate_bounds(&self) -> Result<(), SolverError> {
         let bounds_ok = self
             .lower
             .as_slice()

@@ -6,6 +6,7 @@ use crate::dense::{
     cholesky_in_place, cholesky_solve_in_place, min_eigenvalue_in_place,
     min_eigenvalue_lower_bound, weighted_gram,
 };
+use crate::fixed_closed_form::{self, InverseWeights, MAX_FIXED_INPUTS};
 use crate::hierarchy::Hierarchy;
 use crate::report::{LevelReport, LevelReports};
 use crate::{RedundancySolver, SolveReport, SolveStatus, SolverError, VelocityProblem};
@@ -103,6 +104,7 @@ pub struct PseudoInverse {
     inverse_diagonal: DVector<f64>,
     row_values: DVector<f64>,
     violated: Vec<usize>,
+    inverse_weights: InverseWeights,
     hierarchy: Hierarchy,
 }
 
@@ -212,6 +214,33 @@ impl RedundancySolver for PseudoInverse {
         v: &mut DVector<f64>,
     ) -> Result<SolveReport, SolverError> {
         problem.validate()?;
+        self.solve_valid(problem, v)
+    }
+
+    /// Skips the checks of the values for one level: non-finite data makes the Gram matrix or
+    /// the command non-finite, and both are refused as [`SolverError::Overflow`] (the bounds and
+    /// rows are only reported on by the closed form, never used).
+    fn solve_shape_validated(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
+        if !problem.is_single_level() {
+            // The levels' iterations are bounded for finite data; they get it checked.
+            problem.validate()?;
+        }
+        self.solve_valid(problem, v)
+    }
+}
+
+impl PseudoInverse {
+    /// [`RedundancySolver::solve`] once the problem is known valid (or single-level with a
+    /// valid shape).
+    fn solve_valid(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<SolveReport, SolverError> {
         let (m, n) = problem.jacobian.shape();
         if v.len() != n {
             return Err(SolverError::DimensionMismatch {
@@ -232,8 +261,69 @@ impl RedundancySolver for PseudoInverse {
                 facts.levels,
             ));
         }
-        let jacobian = &problem.jacobian;
+        let (damping, min_eigenvalue) = match self.solve_fixed(problem, v) {
+            Some(bound) => (0.0, bound),
+            None => self.solve_general(problem, v)?,
+        };
+        // Finite data can still overflow (|b| near f64::MAX over a weak J): never hand back
+        // an infinity or a NaN as a command.
+        let (command, residual) = (v.as_slice(), self.residual.as_slice());
+        let finite = |x: &[f64]| x.iter().fold(true, |ok, x| ok & x.is_finite());
+        if !(finite(command) & finite(residual)) {
+            return Err(SolverError::Overflow {
+                what: "the command v = v0 + M^-1 J^T (J M^-1 J^T)^-1 (b - J v0)",
+            });
+        }
+        let norm = |x: &[f64]| x.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let residual_norm = norm(residual);
+        let mut levels = LevelReports::default();
+        let task_norm = norm(problem.task_velocity.as_slice());
+        let mut level = LevelReport::new(m, residual_norm, task_norm);
+        level.projected_min_singular_value = min_eigenvalue.max(0.0).sqrt();
+        level.damping = damping;
+        levels.push(level);
+        Ok(self.report(problem, v, damping, min_eigenvalue, residual_norm, levels))
+    }
+}
 
+impl PseudoInverse {
+    /// The fixed-size path ([`fixed_closed_form`]) for 3 and 6 task rows and at most
+    /// [`MAX_FIXED_INPUTS`] inputs, away from singularities: writes `v`, the residual and the
+    /// multipliers and returns the certified eigenvalue bound, or `None` to take the general path.
+    fn solve_fixed(&mut self, problem: &VelocityProblem, v: &mut DVector<f64>) -> Option<f64> {
+        let n = v.len();
+        if n > MAX_FIXED_INPUTS {
+            return None;
+        }
+        let eps2 = self.damping.epsilon * self.damping.epsilon;
+        let inverse_weights = self.inverse_weights.of(problem.weights.as_slice());
+        let (j, b, v0) = (
+            problem.jacobian.as_slice(),
+            problem.task_velocity.as_slice(),
+            problem.preferred.as_slice(),
+        );
+        let (out, r) = (v.as_mut_slice(), self.residual.as_mut_slice());
+        let y = self.task_rhs.as_mut_slice();
+        match problem.task_rows() {
+            3 => fixed_closed_form::solve::<3>(j, b, v0, inverse_weights, eps2, out, r).map(|s| {
+                y.copy_from_slice(&s.multipliers);
+                s.min_eigenvalue_bound
+            }),
+            6 => fixed_closed_form::solve::<6>(j, b, v0, inverse_weights, eps2, out, r).map(|s| {
+                y.copy_from_slice(&s.multipliers);
+                s.min_eigenvalue_bound
+            }),
+            _ => None,
+        }
+    }
+
+    /// Any size, near singularities too: returns `(lambda^2, sigma^2 estimate)`.
+    fn solve_general(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+    ) -> Result<(f64, f64), SolverError> {
+        let (m, jacobian) = (problem.task_rows(), &problem.jacobian);
         weighted_gram(jacobian, Some(&problem.weights), &mut self.gram);
         let (damping, min_eigenvalue) = if m == 0 {
             (0.0, f64::INFINITY)
@@ -248,41 +338,17 @@ impl RedundancySolver for PseudoInverse {
             problem.preferred.as_slice(),
             problem.weights.as_slice(),
         );
-        let y = self.task_rhs.as_mut_slice();
-        match m {
-            3 => task_residual(j_values, b, v0, y, 3),
-            6 => task_residual(j_values, b, v0, y, 6),
-            m => task_residual(j_values, b, v0, y, m),
-        }
+        task_residual(j_values, b, v0, self.task_rhs.as_mut_slice(), m);
         cholesky_solve_in_place(&self.factor, &self.inverse_diagonal, &mut self.task_rhs);
         let (y, r, out) = (
             self.task_rhs.as_slice(),
             self.residual.as_mut_slice(),
             v.as_mut_slice(),
         );
-        match m {
-            3 => back_project(j_values, b, v0, w, y, out, r, 3),
-            6 => back_project(j_values, b, v0, w, y, out, r, 6),
-            m => back_project(j_values, b, v0, w, y, out, r, m),
-        }
-        // Finite data can still overflow (|b| near f64::MAX over a weak J): never hand back
-        // an infinity or a NaN as a command.
-        if !v.iter().chain(self.residual.iter()).all(|x| x.is_finite()) {
-            return Err(SolverError::Overflow {
-                what: "the command v = v0 + M^-1 J^T (J M^-1 J^T)^-1 (b - J v0)",
-            });
-        }
-        let residual_norm = self.residual.norm();
-        let mut levels = LevelReports::default();
-        let mut level = LevelReport::new(m, residual_norm, problem.task_velocity.norm());
-        level.projected_min_singular_value = min_eigenvalue.max(0.0).sqrt();
-        level.damping = damping;
-        levels.push(level);
-        Ok(self.report(problem, v, damping, min_eigenvalue, residual_norm, levels))
+        back_project(j_values, b, v0, w, y, out, r, m);
+        Ok((damping, min_eigenvalue))
     }
-}
 
-impl PseudoInverse {
     /// The report of a closed-form answer `v`, with its bound and row violations.
     fn report(
         &mut self,

@@ -200,8 +200,23 @@ pub(crate) fn write_pose_rows(
     e: &Vector6<f64>,
     out: &mut TaskRows<'_>,
 ) {
+    // Column by column: both matrices are column-major, so each column is a few contiguous
+    // values, where a row is strided.
+    let first = rows.first().copied().unwrap_or_default();
+    let contiguous = rows.iter().enumerate().all(|(k, &row)| row == first + k);
+    for (j, from) in jacobian.as_slice().chunks_exact(6).enumerate() {
+        let mut to = out.jacobian.column_mut(j);
+        if contiguous {
+            // x y z, rx ry rz or all six: a slice copy.
+            to.as_mut_slice()
+                .copy_from_slice(&from[first..first + rows.len()]);
+        } else {
+            for (k, &row) in rows.iter().enumerate() {
+                to[k] = from[row];
+            }
+        }
+    }
     for (k, &row) in rows.iter().enumerate() {
-        out.jacobian.row_mut(k).copy_from(&jacobian.row(row));
         out.velocity[k] = b[row];
         out.error[k] = e[row];
     }
