@@ -189,6 +189,11 @@ pub enum KinematicsError {
         /// What is wrong, with the joint or link at fault.
         message: String,
     },
+    /// A mesh collision shape cannot be used and the manifest asks for strict geometry
+    /// (`collision.strict_geometry = true`); otherwise it is a
+    /// [`LoadWarning`](crate::LoadWarning).
+    #[error("{0}")]
+    Mesh(Box<MeshIssue>),
     /// A state vector contains NaN or infinity.
     #[error("{what}[{index}] (`{name}`) is {value}; kinematics needs finite values")]
     NonFinite {
@@ -201,6 +206,99 @@ pub enum KinematicsError {
         /// The value.
         value: f64,
     },
+}
+
+/// A `<collision><geometry><mesh>` of a URDF that could not be used: where it is and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{}: link `{link}` <collision><geometry><mesh {field}>: `{filename}`: {problem}",
+    urdf.display()
+)]
+pub struct MeshIssue {
+    /// The URDF file.
+    pub urdf: PathBuf,
+    /// The link whose collision shape it is.
+    pub link: String,
+    /// The attribute at fault: `filename` or `scale`.
+    pub field: &'static str,
+    /// The `filename` attribute as written.
+    pub filename: String,
+    /// What is wrong.
+    pub problem: MeshProblem,
+}
+
+/// Why a mesh file gave no collision shape (see [`MeshIssue`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshProblem {
+    /// No file at any place the name can mean.
+    #[error("no such file (looked for {})", paths(tried))]
+    NotFound {
+        /// Every path tried, in order.
+        tried: Vec<PathBuf>,
+    },
+    /// A `package://` name with no search path to look in.
+    #[error(
+        "package `{package}` cannot be found: no search path (set `mesh_paths` in robot.toml, \
+         or ROS_PACKAGE_PATH, to folders that contain a `{package}` folder)"
+    )]
+    NoSearchPath {
+        /// The package named.
+        package: String,
+    },
+    /// A URI scheme other than `package://`, `model://` and `file://`.
+    #[error(
+        "unsupported URI scheme `{scheme}://` (package://, model://, file:// and paths are read)"
+    )]
+    UnsupportedUri {
+        /// The scheme.
+        scheme: String,
+    },
+    /// The file exists but could not be read.
+    #[error("cannot read {}: {message}", path.display())]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        message: String,
+    },
+    /// The file's extension is not a mesh format we read.
+    #[error("{}: unsupported mesh format `{extension}` (STL, OBJ and COLLADA .dae are read)", path.display())]
+    UnsupportedFormat {
+        /// The file.
+        path: PathBuf,
+        /// Its extension.
+        extension: String,
+    },
+    /// The file could not be parsed.
+    #[error("{} is not a valid {format} file: {message}", path.display())]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// The format its extension names.
+        format: &'static str,
+        /// What the parser said.
+        message: String,
+    },
+    /// The file parsed but holds no vertex, or a vertex that is not finite.
+    #[error("{} has {what}", path.display())]
+    NoGeometry {
+        /// The file.
+        path: PathBuf,
+        /// `no vertices` or `a non-finite vertex`.
+        what: &'static str,
+    },
+    /// The `scale` attribute is not three positive, finite numbers.
+    #[error("scale [{} {} {}] must be three positive, finite numbers", scale[0], scale[1], scale[2])]
+    InvalidScale {
+        /// The scale as read.
+        scale: [f64; 3],
+    },
+}
+
+fn paths(tried: &[PathBuf]) -> String {
+    let list: Vec<String> = tried.iter().map(|p| p.display().to_string()).collect();
+    list.join(", ")
 }
 
 /// What the pre-scan of a URDF's XML found wrong (see [`KinematicsError::Xml`]).

@@ -2,11 +2,15 @@
 //!
 //! Kinematics only describes the shapes; distance queries live in `nullspace-objectives`.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 /// A collision primitive in URDF's conventions: cylinders and capsules along the local z axis,
-/// centred on the origin; boxes given by full side lengths.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// centred on the origin; boxes given by full side lengths; meshes as the scaled vertices of
+/// their file, which the collision layer (`nullspace-objectives`) turns into a convex hull.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Primitive {
     /// Box with side lengths `size`.
     Box {
@@ -32,6 +36,91 @@ pub enum Primitive {
         /// Length of the core segment (m).
         length: f64,
     },
+    /// A mesh file's vertices, scaled, in the shape's frame: the collision layer uses their
+    /// convex hull.
+    Mesh(MeshPoints),
+}
+
+/// The vertices of a collision mesh (scaled, duplicates removed, in the frame of the
+/// `<collision>` origin), the file they came from and how far its hull may be simplified.
+///
+/// Cheap to clone (the points are shared).
+///
+/// ```
+/// use nalgebra::Point3;
+/// use nullspace_kinematics::MeshPoints;
+/// let corners: Vec<Point3<f64>> = (0..8)
+///     .map(|i| Point3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+///     .collect();
+/// let mesh = MeshPoints::new(corners, "cube.stl");
+/// assert_eq!(mesh.points().len(), 8);
+/// assert_eq!(mesh.extents(), nalgebra::Vector3::new(1.0, 1.0, 1.0));
+/// ```
+#[derive(Clone, PartialEq)]
+pub struct MeshPoints {
+    points: Arc<[Point3<f64>]>,
+    path: PathBuf,
+    max_hull_vertices: Option<usize>,
+}
+
+impl MeshPoints {
+    /// Points read from the file at `path` (any order, duplicates allowed).
+    pub fn new(points: Vec<Point3<f64>>, path: impl Into<PathBuf>) -> Self {
+        MeshPoints {
+            points: points.into(),
+            path: path.into(),
+            max_hull_vertices: None,
+        }
+    }
+
+    /// Caps the vertices of the convex hull built from these points (`None`: the exact hull);
+    /// see [`MeshPoints::max_hull_vertices`].
+    pub fn with_max_hull_vertices(mut self, max: Option<usize>) -> Self {
+        self.max_hull_vertices = max;
+        self
+    }
+
+    /// The points (m, in the shape's frame).
+    pub fn points(&self) -> &[Point3<f64>] {
+        &self.points
+    }
+
+    /// The mesh file they were read from, as resolved on disk.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The most vertices the collision hull may keep (the manifest's
+    /// `collision.max_hull_vertices`); a hull with more is simplified to a hull of that many of
+    /// its vertices, dilated by the largest distance of a dropped vertex so that it still
+    /// contains the mesh. `None`: the exact hull.
+    pub fn max_hull_vertices(&self) -> Option<usize> {
+        self.max_hull_vertices
+    }
+
+    /// The side lengths of the axis-aligned box around the points (zero without points).
+    pub fn extents(&self) -> Vector3<f64> {
+        let Some(first) = self.points.first() else {
+            return Vector3::zeros();
+        };
+        let (lo, hi) = self
+            .points
+            .iter()
+            .fold((first.coords, first.coords), |(lo, hi), p| {
+                (lo.inf(&p.coords), hi.sup(&p.coords))
+            });
+        hi - lo
+    }
+}
+
+impl std::fmt::Debug for MeshPoints {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshPoints")
+            .field("points", &self.points.len())
+            .field("path", &self.path)
+            .field("max_hull_vertices", &self.max_hull_vertices)
+            .finish()
+    }
 }
 
 /// Where a collision shape comes from.

@@ -16,8 +16,9 @@
 //!
 //! # Features
 //!
-//! * `urdf` (default): the URDF loader (`UrdfDocument`, urdf-rs), the `robot.toml` manifest
-//!   (`RobotManifest`, toml), `load_robot` and `Robot::from_urdf*` / `from_manifest*`. Without
+//! * `urdf` (default): the URDF loader (`UrdfDocument`, urdf-rs), mesh collision shapes
+//!   (`MeshOptions`, `MeshPoints::read`, mesh-loader: STL, OBJ, COLLADA), the `robot.toml`
+//!   manifest (`RobotManifest`, toml), `load_robot` and `Robot::from_urdf*` / `from_manifest*`. Without
 //!   it a [`Robot`] is built from a [`Chain`] with [`Robot::new`], and [`AkashaModel`], FK,
 //!   Jacobians and limits are all there, on nalgebra alone.
 
@@ -35,12 +36,13 @@ mod model;
 mod robot;
 #[cfg(feature = "urdf")]
 mod urdf;
+mod warning;
 
 pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
 pub use chain::{Chain, ChainLink, Joint, JointKind};
-pub use error::{KinematicsError, XmlProblem};
-pub use geometry::{CollisionShape, Primitive, ShapeSource};
+pub use error::{KinematicsError, MeshIssue, MeshProblem, XmlProblem};
+pub use geometry::{CollisionShape, MeshPoints, Primitive, ShapeSource};
 #[cfg(feature = "urdf")]
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
@@ -48,7 +50,8 @@ pub use manifest::{
 pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
 #[cfg(feature = "urdf")]
-pub use urdf::{MAX_XML_DEPTH, UrdfDocument};
+pub use urdf::{CollisionGeometry, MAX_XML_DEPTH, MeshOptions, UrdfDocument};
+pub use warning::LoadWarning;
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
 /// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given

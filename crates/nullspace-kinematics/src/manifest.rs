@@ -5,6 +5,7 @@
 //! urdf = "akasha.urdf"        # relative to this file
 //! tip_link = "tool"
 //! # tips = ["left_flange", "right_flange"]  # optional: a tree with several tips
+//! # mesh_paths = ["../ros_ws/src"]          # optional: where package:// meshes are found
 //!
 //! [base]
 //! kind = "unicycle"           # fixed | unicycle | omnidirectional
@@ -16,6 +17,10 @@
 //! lower = -0.35
 //! upper = 2.8
 //! velocity = 1.5
+//!
+//! [collision]                 # optional
+//! strict_geometry = false     # true: a mesh that cannot be used is an error, not a warning
+//! max_hull_vertices = 32      # optional cap on each mesh's collision hull
 //! ```
 
 use std::collections::BTreeMap;
@@ -39,6 +44,11 @@ pub struct RobotManifest {
     /// `tip_link` and to each of these (shared links once). Default: `tip_link` alone.
     #[serde(default)]
     pub tips: Vec<String>,
+    /// Folders where mesh files are looked for (relative to the manifest; resolved by
+    /// [`RobotManifest::read`]), before those of `ROS_PACKAGE_PATH`: see
+    /// [`MeshOptions`](crate::MeshOptions).
+    #[serde(default)]
+    pub mesh_paths: Vec<PathBuf>,
     /// The platform.
     #[serde(default)]
     pub base: BaseSpec,
@@ -57,9 +67,15 @@ pub struct CollisionSpec {
     /// The platform's footprint: a vertical cylinder standing on the floor, centred under the
     /// base reference point (plus `offset`). It replaces the base link's URDF shapes.
     pub footprint: Option<FootprintSpec>,
-    /// Capsules on chain links (for links whose URDF geometry is a mesh).
+    /// Capsules on chain links (for links whose URDF geometry has no collision shape).
     #[serde(default)]
     pub capsules: Vec<CapsuleSpec>,
+    /// A mesh collision shape that cannot be used (missing, unreadable, corrupt) is an error
+    /// instead of a warning.
+    #[serde(default)]
+    pub strict_geometry: bool,
+    /// The most vertices a mesh's collision hull keeps (at least 4); default: the exact hull.
+    pub max_hull_vertices: Option<usize>,
 }
 
 /// A platform footprint.
@@ -126,6 +142,29 @@ pub struct JointLimitOverride {
     pub velocity: Option<f64>,
 }
 
+/// `path` without `.` components and with `folder/..` pairs dropped where `folder` is a real
+/// folder (not a symlink, whose `..` leads elsewhere): `robots/tiago-like/..` reads `robots`.
+fn tidy(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for component in path.components() {
+        match component {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_)))
+                    && !out.is_symlink() =>
+            {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
+}
+
 impl RobotManifest {
     /// The tips of the robot's tree, the tool link first: `tip_link`, then each entry of
     /// `tips` other than `tip_link`, in order, once.
@@ -154,6 +193,12 @@ impl RobotManifest {
         if manifest.urdf.is_relative() {
             let folder = path.parent().unwrap_or_else(|| Path::new("."));
             manifest.urdf = folder.join(&manifest.urdf);
+        }
+        let folder = path.parent().unwrap_or_else(|| Path::new("."));
+        for dir in &mut manifest.mesh_paths {
+            if dir.is_relative() {
+                *dir = tidy(&folder.join(&*dir));
+            }
         }
         manifest.validate(path)?;
         Ok(manifest)
@@ -210,6 +255,14 @@ impl RobotManifest {
                     expected: "finite end points",
                 });
             }
+        }
+        if let Some(max) = self.collision.max_hull_vertices.filter(|m| *m < 4) {
+            return Err(KinematicsError::InvalidValue {
+                context: context.clone(),
+                field: "collision.max_hull_vertices".into(),
+                value: max as f64,
+                expected: "at least 4 (a hull needs four vertices), or omit it",
+            });
         }
         positive("base.max_angular_velocity", self.base.max_angular_velocity)?;
         for (joint, limits) in &self.joint_limits {

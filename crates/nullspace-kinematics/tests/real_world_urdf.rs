@@ -286,7 +286,8 @@ fn shipped_ur5_and_panda_match_their_published_zero_poses() {
 #[test]
 fn collision_geometry_from_urdf_and_manifest() {
     use nullspace_kinematics::{Primitive, ShapeSource};
-    // PR2: primitives are loaded for chain links, meshes are skipped.
+    // PR2: primitives are loaded for chain links; its package:// meshes are not here, so they
+    // are skipped with warnings (tests/meshes.rs).
     let pr2 = load(
         "pr2.urdf",
         "base_footprint",

@@ -30,8 +30,8 @@ pub mod tasks;
 
 #[cfg(feature = "collision")]
 pub use collision::{
-    Body, CollisionData, CollisionModel, CollisionView, Obstacle, ObstacleConfig, ObstacleShape,
-    Proximity,
+    Body, CollisionData, CollisionModel, CollisionView, HullInfo, Obstacle, ObstacleConfig,
+    ObstacleShape, Proximity, THICKENING,
 };
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
@@ -90,6 +90,14 @@ pub enum ObjectiveError {
         field: String,
         /// The value.
         value: f64,
+    },
+    /// A mesh collision shape of the robot has no points to build a hull from.
+    #[error("link `{link}`: mesh {} has no points to build a collision hull from", path.display())]
+    InvalidMesh {
+        /// The link.
+        link: String,
+        /// The mesh file.
+        path: std::path::PathBuf,
     },
     /// An objective needs something the robot does not have (a mobile base, a footprint).
     #[error("objective `{objective}`: {message}")]

@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use super::Robot;
 use crate::manifest::{CollisionSpec, RobotManifest};
-use crate::urdf::UrdfDocument;
+use crate::urdf::{MeshOptions, UrdfDocument};
 use crate::{BaseKind, Chain, CollisionShape, KinematicsError, Primitive, ShapeSource};
 
 impl Robot {
@@ -56,17 +56,33 @@ impl Robot {
     /// assert_eq!(robot.link_names(), ["base", "torso", "left", "right"]);
     /// assert_eq!(robot.tip_links(), ["left", "right"]);
     /// ```
+    ///
+    /// Mesh collision shapes are found as [`MeshOptions::from_environment`] says (the URDF's
+    /// folder and `ROS_PACKAGE_PATH`); one that cannot be used is skipped with a
+    /// [`warning`](Robot::warnings). [`Robot::from_urdf_tips_with`] takes the options.
     pub fn from_urdf_tips(
         doc: &UrdfDocument,
         base_link: &str,
         tips: &[&str],
         base: BaseKind,
     ) -> Result<Self, KinematicsError> {
+        Robot::from_urdf_tips_with(doc, base_link, tips, base, &MeshOptions::from_environment())
+    }
+
+    /// [`Robot::from_urdf_tips`] with mesh files found and checked as `options` say.
+    pub fn from_urdf_tips_with(
+        doc: &UrdfDocument,
+        base_link: &str,
+        tips: &[&str],
+        base: BaseKind,
+        options: &MeshOptions,
+    ) -> Result<Self, KinematicsError> {
         let chain = doc.tree(base_link, tips)?;
         check_joint_names(doc, &chain, base)?;
-        let collision = doc.collision_shapes(&chain)?;
+        let geometry = doc.collision_shapes(&chain, options)?;
         let mut robot = Robot::new(doc.robot.name.clone(), base, chain);
-        robot.collision = collision;
+        robot.collision = geometry.shapes;
+        robot.warnings = geometry.warnings;
         robot.tips = Vec::new();
         for tip in tips {
             if !robot.tips.iter().any(|t| t == tip) {
@@ -106,7 +122,18 @@ impl Robot {
         };
         let tips = manifest.tip_list();
         let tips: Vec<&str> = tips.iter().map(String::as_str).collect();
-        let mut robot = Robot::from_urdf_tips(&doc, &base_link, &tips, manifest.base.kind)?;
+        let options = MeshOptions {
+            search_paths: manifest
+                .mesh_paths
+                .iter()
+                .cloned()
+                .chain(MeshOptions::ros_package_path())
+                .collect(),
+            strict: manifest.collision.strict_geometry,
+            max_hull_vertices: manifest.collision.max_hull_vertices,
+        };
+        let mut robot =
+            Robot::from_urdf_tips_with(&doc, &base_link, &tips, manifest.base.kind, &options)?;
         if let Some(name) = &manifest.name {
             robot.name = name.clone();
         }

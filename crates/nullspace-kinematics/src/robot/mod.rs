@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
 use crate::model::{KinematicModel, KinematicsData, Limits};
-use crate::{BaseKind, Chain, CollisionShape, KinematicsError, ShapeSource};
+use crate::{BaseKind, Chain, CollisionShape, KinematicsError, LoadWarning, ShapeSource};
 
 #[cfg(feature = "urdf")]
 mod load;
@@ -47,6 +47,8 @@ pub struct Robot {
     inputs: Vec<String>,
     limits: Limits,
     collision: Vec<CollisionShape>,
+    /// What loading did without (skipped meshes).
+    warnings: Vec<LoadWarning>,
     /// The names of `chain.links`, for frames by name.
     link_names: Vec<String>,
     /// The tip links, the tool first.
@@ -99,6 +101,7 @@ impl Robot {
             inputs,
             limits,
             collision: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 
@@ -222,9 +225,23 @@ impl Robot {
         Ok(())
     }
 
-    /// Collision shapes on the chain's links (URDF primitives, footprint, manifest capsules).
+    /// Collision shapes on the chain's links (URDF primitives and meshes, footprint, manifest
+    /// capsules).
     pub fn collision_shapes(&self) -> &[CollisionShape] {
         &self.collision
+    }
+
+    /// Replaces the collision shapes (for a robot built by hand with [`Robot::new`]; each
+    /// shape's `link` indexes [`Chain::links`]).
+    pub fn set_collision_shapes(&mut self, shapes: Vec<CollisionShape>) {
+        self.collision = shapes;
+    }
+
+    /// What the robot was loaded without, said once: mesh collision shapes that could not be
+    /// used (each names the URDF, the link and the file). Commands print them to standard
+    /// error; empty for a robot built by hand.
+    pub fn warnings(&self) -> &[LoadWarning] {
+        &self.warnings
     }
 
     /// The platform footprint declared in the manifest, if any.

@@ -1,15 +1,39 @@
-//! Collision primitives of the links of a chain, from the URDF's `<collision>` elements.
+//! Collision shapes of the links of a chain, from the URDF's `<collision>` elements.
+
+use std::path::Path;
 
 use nalgebra::Vector3;
 
-use super::{UrdfDocument, pose};
-use crate::{Chain, CollisionShape, KinematicsError, Primitive, ShapeSource};
+use super::{MeshOptions, UrdfDocument, pose};
+use crate::{
+    Chain, CollisionShape, KinematicsError, LoadWarning, MeshIssue, MeshPoints, Primitive,
+    ShapeSource,
+};
+
+/// The collision shapes of a chain's links, and the meshes that could not be used.
+#[derive(Debug, Clone, Default)]
+pub struct CollisionGeometry {
+    /// The shapes, in link order.
+    pub shapes: Vec<CollisionShape>,
+    /// One per mesh skipped (missing, unreadable, corrupt, empty); empty with
+    /// [`MeshOptions::strict`], which makes each an error instead.
+    pub warnings: Vec<LoadWarning>,
+}
 
 impl UrdfDocument {
-    /// The `<collision>` primitives (box, cylinder, sphere, capsule) of every link of `chain`.
-    /// Meshes are skipped: declare capsules in the manifest for links that only have meshes.
-    pub fn collision_shapes(&self, chain: &Chain) -> Result<Vec<CollisionShape>, KinematicsError> {
+    /// The `<collision>` shapes of every link of `chain`: boxes, cylinders, spheres, capsules
+    /// and meshes (their scaled vertices, found and read as `options` say).
+    ///
+    /// A mesh that cannot be used is a warning of the result, or with `options.strict` an
+    /// error ([`KinematicsError::Mesh`]) naming the URDF, the link and the file.
+    pub fn collision_shapes(
+        &self,
+        chain: &Chain,
+        options: &MeshOptions,
+    ) -> Result<CollisionGeometry, KinematicsError> {
         let mut shapes = Vec::new();
+        let mut warnings = Vec::new();
+        let urdf_dir = self.path.parent().unwrap_or_else(|| Path::new("."));
         for (index, chain_link) in chain.links.iter().enumerate() {
             let Some(link) = self.robot.links.iter().find(|l| l.name == chain_link.name) else {
                 continue;
@@ -48,7 +72,42 @@ impl UrdfDocument {
                     urdf_rs::Geometry::Sphere { radius } => Primitive::Sphere {
                         radius: positive("sphere radius", *radius)?,
                     },
-                    urdf_rs::Geometry::Mesh { .. } => continue,
+                    urdf_rs::Geometry::Mesh { filename, scale } => {
+                        let scale = scale.as_ref().map_or([1.0; 3], |s| **s);
+                        let issue = |field: &'static str, problem| {
+                            Box::new(MeshIssue {
+                                urdf: self.path.clone(),
+                                link: link.name.clone(),
+                                field,
+                                filename: filename.clone(),
+                                problem,
+                            })
+                        };
+                        let points = options
+                            .resolve(filename, urdf_dir)
+                            .map_err(|problem| issue("filename", problem))
+                            .and_then(|path| {
+                                MeshPoints::read(&path, scale).map_err(|problem| {
+                                    let field = match problem {
+                                        crate::MeshProblem::InvalidScale { .. } => "scale",
+                                        _ => "filename",
+                                    };
+                                    issue(field, problem)
+                                })
+                            });
+                        match points {
+                            Ok(points) => Primitive::Mesh(
+                                points.with_max_hull_vertices(options.max_hull_vertices),
+                            ),
+                            Err(issue) if options.strict => {
+                                return Err(KinematicsError::Mesh(issue));
+                            }
+                            Err(issue) => {
+                                warnings.push(LoadWarning::MeshSkipped(issue));
+                                continue;
+                            }
+                        }
+                    }
                 };
                 shapes.push(CollisionShape {
                     link: index,
@@ -58,6 +117,6 @@ impl UrdfDocument {
                 });
             }
         }
-        Ok(shapes)
+        Ok(CollisionGeometry { shapes, warnings })
     }
 }

@@ -3,7 +3,8 @@
 //! URDF places each joint frame at `origin` (translation `xyz`, then fixed-axis roll-pitch-yaw
 //! `rpy`, i.e. `Rz(yaw) Ry(pitch) Rx(roll)`) in its parent link frame; the child link frame is the
 //! joint frame moved by the joint's motion about or along `axis` (given in the joint frame).
-//! Meshes, inertias, transmissions, gazebo and unknown tags play no part in kinematics.
+//! Meshes, inertias, transmissions, gazebo and unknown tags play no part in kinematics; mesh
+//! `<collision>` shapes are read for collision geometry (`mesh`).
 
 use std::path::{Path, PathBuf};
 
@@ -12,10 +13,13 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::{KinematicsError, XmlProblem};
 
 mod collision;
+mod mesh;
 mod tree;
 mod validate;
 mod xml_scan;
 
+pub use collision::CollisionGeometry;
+pub use mesh::MeshOptions;
 pub use xml_scan::MAX_XML_DEPTH;
 
 /// A parsed URDF together with the file it came from (for error messages).

@@ -3,7 +3,8 @@
 //! obstacles are) and per-controller [`CollisionData`] (the proximities of one step).
 //!
 //! The robot's collision shapes come from its model ([`KinematicModel::collision_shapes`]:
-//! URDF `<collision>` primitives, the manifest's footprint and capsules); obstacles come from
+//! URDF `<collision>` primitives and meshes (as convex hulls), the manifest's footprint and
+//! capsules); obstacles come from
 //! the scenario. This module is the one place that converts between nalgebra and parry's glam
 //! types.
 //!
@@ -11,10 +12,12 @@
 
 mod config;
 mod data;
+mod hull;
 mod model;
 
 pub use config::ObstacleConfig;
 pub use data::{CollisionData, CollisionView};
+pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};

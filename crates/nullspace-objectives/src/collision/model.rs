@@ -1,11 +1,12 @@
 //! The immutable half: the robot's collision bodies and the obstacles, shared by every
 //! controller and thread (`Send + Sync`, no interior mutability).
 
-use nalgebra::{Isometry3, Matrix6xX};
+use nalgebra::{Isometry3, Matrix6xX, Point3, Vector3};
 use nullspace_kinematics::{KinematicModel, KinematicsData, Primitive};
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
+use super::hull::{HullInfo, mesh_hull};
 use super::{Obstacle, ObstacleShape, Proximity, to_pose, to_vector, z_to_y};
 use crate::ObjectiveError;
 
@@ -18,6 +19,48 @@ pub struct Body {
     pub on_platform: bool,
     local: Isometry3<f64>,
     shape: SharedShape,
+    hull: Option<HullInfo>,
+    /// Bounding sphere in the body frame (centre, radius), for the broad phase.
+    sphere: (Point3<f64>, f64),
+}
+
+impl Body {
+    fn new(
+        link: usize,
+        on_platform: bool,
+        local: Isometry3<f64>,
+        shape: SharedShape,
+        hull: Option<HullInfo>,
+    ) -> Self {
+        let sphere = shape.compute_local_bounding_sphere();
+        let c = sphere.center;
+        Body {
+            link,
+            on_platform,
+            local,
+            shape,
+            hull,
+            sphere: (Point3::new(c.x, c.y, c.z), sphere.radius),
+        }
+    }
+
+    /// For a mesh, its collision hull: vertices before and after simplification, dilation.
+    pub fn hull(&self) -> Option<&HullInfo> {
+        self.hull.as_ref()
+    }
+
+    /// Side lengths (m) of the box around the body in its own frame: for a mesh, the frame of
+    /// its `<collision>` origin.
+    pub fn extents(&self) -> Vector3<f64> {
+        let aabb = self.shape.compute_local_aabb();
+        let e = aabb.maxs - aabb.mins;
+        Vector3::new(e.x, e.y, e.z)
+    }
+
+    /// Radius (m) of the body's bounding sphere.
+    pub fn bounding_radius(&self) -> f64 {
+        self.sphere.1
+    }
 }
 
 /// The robot's collision bodies and the scenario's obstacles: what collides, not where it is
@@ -30,10 +73,16 @@ pub struct CollisionModel {
     bodies: Vec<Body>,
     obstacles: Vec<Obstacle>,
     obstacle_shapes: Vec<SharedShape>,
+    /// World bounding spheres of the obstacles (centre, radius).
+    obstacle_spheres: Vec<(Vector3<f64>, f64)>,
+    broad_phase: bool,
 }
 
 impl CollisionModel {
     /// The collision model of `robot`'s collision shapes and `obstacles`.
+    ///
+    /// A mesh shape becomes the convex hull of its points (simplified when the mesh asks,
+    /// see [`HullInfo`]); a mesh without points is an [`ObjectiveError::InvalidMesh`].
     pub fn new(
         robot: &dyn KinematicModel,
         obstacles: Vec<Obstacle>,
@@ -42,28 +91,43 @@ impl CollisionModel {
             .collision_shapes()
             .iter()
             .map(|shape| {
-                let (local, parry) = match shape.primitive {
+                let mut hull = None;
+                let (local, parry) = match &shape.primitive {
+                    Primitive::Mesh(mesh) => {
+                        let (parry, info) =
+                            mesh_hull(mesh).ok_or_else(|| ObjectiveError::InvalidMesh {
+                                link: robot
+                                    .link_names()
+                                    .get(shape.link)
+                                    .cloned()
+                                    .unwrap_or_else(|| format!("link {}", shape.link)),
+                                path: mesh.path().to_path_buf(),
+                            })?;
+                        hull = Some(info);
+                        (shape.origin, parry)
+                    }
                     Primitive::Box { size } => (
                         shape.origin,
                         SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
                     ),
-                    Primitive::Sphere { radius } => (shape.origin, SharedShape::ball(radius)),
+                    Primitive::Sphere { radius } => (shape.origin, SharedShape::ball(*radius)),
                     Primitive::Cylinder { radius, length } => (
                         shape.origin * z_to_y(),
-                        SharedShape::cylinder(length / 2.0, radius),
+                        SharedShape::cylinder(length / 2.0, *radius),
                     ),
                     Primitive::Capsule { radius, length } => {
-                        (shape.origin, SharedShape::capsule_z(length / 2.0, radius))
+                        (shape.origin, SharedShape::capsule_z(length / 2.0, *radius))
                     }
                 };
-                Body {
-                    link: shape.link,
-                    on_platform: robot.link_on_platform(shape.link),
+                Ok(Body::new(
+                    shape.link,
+                    robot.link_on_platform(shape.link),
                     local,
-                    shape: parry,
-                }
+                    parry,
+                    hull,
+                ))
             })
-            .collect();
+            .collect::<Result<Vec<_>, ObjectiveError>>()?;
         for obstacle in &obstacles {
             obstacle.validate()?;
         }
@@ -79,7 +143,7 @@ impl CollisionModel {
                 }
             })
             .collect();
-        let obstacles = obstacles
+        let obstacles: Vec<Obstacle> = obstacles
             .into_iter()
             .map(|mut o| {
                 if matches!(o.shape, ObstacleShape::Cylinder { .. }) {
@@ -88,12 +152,31 @@ impl CollisionModel {
                 o
             })
             .collect();
+        let obstacle_spheres = obstacles
+            .iter()
+            .zip(&obstacle_shapes)
+            .map(|(o, shape): (&Obstacle, &SharedShape)| {
+                let sphere = shape.compute_local_bounding_sphere();
+                let c = Point3::new(sphere.center.x, sphere.center.y, sphere.center.z);
+                ((o.pose * c).coords, sphere.radius)
+            })
+            .collect();
         Ok(CollisionModel {
             nv: robot.nv(),
             bodies,
             obstacles,
             obstacle_shapes,
+            obstacle_spheres,
+            broad_phase: true,
         })
+    }
+
+    /// Turns the broad phase off or on (on by default): before the exact query of a
+    /// body-obstacle pair, pairs whose bounding spheres are farther apart than the query's
+    /// reach are skipped. It changes no result (such a pair is never within reach), only the
+    /// time an update takes: off, every pair is queried exactly (for measurements).
+    pub fn set_broad_phase(&mut self, on: bool) {
+        self.broad_phase = on;
     }
 
     /// Number of inputs of the robot it was built for.
@@ -143,10 +226,17 @@ impl CollisionModel {
             let Some(pose) = self.body_pose(model, data, q, b) else {
                 continue;
             };
+            let centre = (pose * body.sphere.0).coords;
             let pose = to_pose(&pose);
             for (o, (obstacle, shape)) in
                 self.obstacles.iter().zip(&self.obstacle_shapes).enumerate()
             {
+                let (obstacle_centre, obstacle_radius) = self.obstacle_spheres[o];
+                if self.broad_phase
+                    && (centre - obstacle_centre).norm() - body.sphere.1 - obstacle_radius > within
+                {
+                    continue;
+                }
                 let Ok(Some(contact)) = query::contact(
                     &pose,
                     body.shape.as_ref(),

@@ -1,0 +1,203 @@
+//! Mesh collision shapes: finding a URDF's mesh files and reading their vertices (mesh-loader:
+//! STL binary and ASCII, Wavefront OBJ, COLLADA).
+//!
+//! Kinematics only carries the scaled vertices ([`MeshPoints`]); the collision layer builds
+//! their convex hull.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Point3;
+
+use crate::{MeshPoints, MeshProblem};
+
+/// Where mesh files are looked for, and what to do when one cannot be used.
+///
+/// ```
+/// use nullspace_kinematics::MeshOptions;
+/// let options = MeshOptions {
+///     search_paths: vec!["/opt/ros/share".into()],
+///     ..MeshOptions::default()
+/// };
+/// let tried = options.resolve("package://tiago_description/meshes/arm.stl", "/robots".as_ref());
+/// assert!(tried.is_err()); // no such file here
+/// ```
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MeshOptions {
+    /// Folders searched, in order: for `package://PKG/FILE` each folder's `PKG/FILE` (or
+    /// `FILE` in a folder itself named `PKG`); for a relative name, after the URDF's folder,
+    /// each folder's `FILE`.
+    pub search_paths: Vec<PathBuf>,
+    /// A mesh that cannot be used is an error ([`KinematicsError::Mesh`](crate::KinematicsError::Mesh)),
+    /// not a [`LoadWarning`](crate::LoadWarning).
+    pub strict: bool,
+    /// Caps the vertices of each mesh's collision hull ([`MeshPoints::max_hull_vertices`]).
+    pub max_hull_vertices: Option<usize>,
+}
+
+impl MeshOptions {
+    /// The folders of the `ROS_PACKAGE_PATH` environment variable (colon-separated, empty
+    /// entries dropped), the ROS convention for where packages live. This is the one place
+    /// the library reads the environment.
+    pub fn ros_package_path() -> Vec<PathBuf> {
+        std::env::var_os("ROS_PACKAGE_PATH")
+            .map(|value| {
+                std::env::split_paths(&value)
+                    .filter(|p| !p.as_os_str().is_empty())
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// Not strict, no cap, searching `ROS_PACKAGE_PATH`: what a bare URDF gets.
+    pub fn from_environment() -> Self {
+        MeshOptions {
+            search_paths: Self::ros_package_path(),
+            ..MeshOptions::default()
+        }
+    }
+
+    /// The file a URDF's `filename` names, for a URDF in folder `urdf_dir`: `package://PKG/F`
+    /// and `model://PKG/F` through the search paths; `file:///abs/F` and absolute paths as
+    /// they are; relative paths in `urdf_dir`, then in each search path. The first existing
+    /// file wins; otherwise the error lists every path tried.
+    pub fn resolve(&self, filename: &str, urdf_dir: &Path) -> Result<PathBuf, MeshProblem> {
+        let mut tried = Vec::new();
+        if let Some((scheme, rest)) = filename.split_once("://") {
+            match scheme {
+                "package" | "model" => {
+                    let (package, file) = rest.split_once('/').unwrap_or((rest, ""));
+                    if self.search_paths.is_empty() {
+                        return Err(MeshProblem::NoSearchPath {
+                            package: package.to_string(),
+                        });
+                    }
+                    for dir in &self.search_paths {
+                        tried.push(dir.join(package).join(file));
+                        if dir.file_name().is_some_and(|name| name == package) {
+                            tried.push(dir.join(file));
+                        }
+                    }
+                }
+                "file" => tried.extend(self.plain(rest, urdf_dir)),
+                other => {
+                    return Err(MeshProblem::UnsupportedUri {
+                        scheme: other.to_string(),
+                    });
+                }
+            }
+        } else {
+            tried.extend(self.plain(filename, urdf_dir));
+        }
+        match tried.iter().find(|p| p.is_file()) {
+            Some(found) => Ok(found.clone()),
+            None => Err(MeshProblem::NotFound { tried }),
+        }
+    }
+
+    fn plain(&self, name: &str, urdf_dir: &Path) -> Vec<PathBuf> {
+        let path = Path::new(name);
+        if path.is_absolute() {
+            return vec![path.to_path_buf()];
+        }
+        std::iter::once(urdf_dir.join(path))
+            .chain(self.search_paths.iter().map(|dir| dir.join(path)))
+            .collect()
+    }
+}
+
+impl MeshPoints {
+    /// Reads the vertices of the mesh file at `path` (STL, OBJ or COLLADA, by extension) and
+    /// multiplies them by `scale` per axis.
+    pub fn read(path: &Path, scale: [f64; 3]) -> Result<Self, MeshProblem> {
+        let bytes = std::fs::read(path).map_err(|err| MeshProblem::Unreadable {
+            path: path.to_path_buf(),
+            message: err.to_string(),
+        })?;
+        MeshPoints::parse(&bytes, path, scale)
+    }
+
+    /// [`MeshPoints::read`] on a file's contents; `path` gives the format (its extension)
+    /// and names the file in errors. Any bytes give points or an error, never a panic.
+    ///
+    /// ```
+    /// use nullspace_kinematics::{MeshPoints, MeshProblem};
+    /// let stl = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+    ///            vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+    /// let mesh = MeshPoints::parse(stl.as_bytes(), "t.stl".as_ref(), [2.0, 2.0, 2.0]).unwrap();
+    /// assert_eq!(mesh.points().len(), 3);
+    /// assert_eq!(mesh.extents().x, 2.0);
+    /// let garbage = MeshPoints::parse(b"\x00\x01 not a mesh", "t.dae".as_ref(), [1.0; 3]);
+    /// assert!(matches!(garbage, Err(MeshProblem::Corrupt { .. })));
+    /// ```
+    pub fn parse(bytes: &[u8], path: &Path, scale: [f64; 3]) -> Result<Self, MeshProblem> {
+        if !scale.iter().all(|s| *s > 0.0 && s.is_finite()) {
+            return Err(MeshProblem::InvalidScale { scale });
+        }
+        let extension = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        let format = match extension.as_str() {
+            "stl" => "STL",
+            "obj" => "OBJ",
+            "dae" => "COLLADA",
+            _ => {
+                return Err(MeshProblem::UnsupportedFormat {
+                    path: path.to_path_buf(),
+                    extension,
+                });
+            }
+        };
+        let corrupt = |message: String| MeshProblem::Corrupt {
+            path: path.to_path_buf(),
+            format,
+            message,
+        };
+        // mesh-loader returns errors for malformed files; the guard keeps a bug of its on some
+        // input from becoming a panic of ours.
+        let parsed = std::panic::catch_unwind(|| {
+            let loader = mesh_loader::Loader::default();
+            match format {
+                "STL" => loader.load_stl_from_slice(bytes, path),
+                // Materials play no part in collision: .mtl files are never read.
+                "OBJ" => loader.load_obj_from_slice_with_reader(bytes, path, |_| {
+                    Err(std::io::Error::other("materials are not read"))
+                }),
+                _ => loader.load_collada_from_slice(bytes, path),
+            }
+        });
+        let scene = match parsed {
+            Ok(Ok(scene)) => scene,
+            Ok(Err(err)) => return Err(corrupt(err.to_string())),
+            Err(_) => return Err(corrupt("the parser failed on this file".into())),
+        };
+        let mut seen = HashSet::new();
+        let mut points = Vec::new();
+        for vertex in scene.meshes.iter().flat_map(|m| &m.vertices) {
+            let p = Point3::new(
+                f64::from(vertex[0]) * scale[0],
+                f64::from(vertex[1]) * scale[1],
+                f64::from(vertex[2]) * scale[2],
+            );
+            if !p.iter().all(|x| x.is_finite()) {
+                return Err(MeshProblem::NoGeometry {
+                    path: path.to_path_buf(),
+                    what: "a non-finite vertex",
+                });
+            }
+            // +0.0 for -0.0, so that equal points have equal bits.
+            let key = p.coords.map(|x| (x + 0.0).to_bits());
+            if seen.insert((key.x, key.y, key.z)) {
+                points.push(p);
+            }
+        }
+        if points.is_empty() {
+            return Err(MeshProblem::NoGeometry {
+                path: path.to_path_buf(),
+                what: "no vertices",
+            });
+        }
+        Ok(MeshPoints::new(points, path))
+    }
+}
