@@ -193,14 +193,24 @@ fn is_scenario(name: &str) -> bool {
     name.ends_with(".toml") && name != "robot.toml"
 }
 
-/// A scratch copy of a robot folder with `name` replaced by `bytes`.
+/// A scratch copy of a robot folder (its mesh folder too) with `name` replaced by `bytes`.
 fn stage(scratch: &Path, folder: &Path, name: &str, bytes: &[u8]) -> PathBuf {
-    for entry in fs::read_dir(folder).unwrap() {
-        let entry = entry.unwrap();
-        fs::copy(entry.path(), scratch.join(entry.file_name())).unwrap();
-    }
+    copy_folder(folder, scratch);
     fs::write(scratch.join(name), bytes).unwrap();
     scratch.join(name)
+}
+
+fn copy_folder(from: &Path, to: &Path) {
+    for entry in fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.path().is_dir() {
+            fs::create_dir_all(&target).unwrap();
+            copy_folder(&entry.path(), &target);
+        } else {
+            fs::copy(entry.path(), target).unwrap();
+        }
+    }
 }
 
 /// Feeds one input to its loader; errors are fine, only panics (and aborts) are failures.

@@ -30,6 +30,9 @@ pub enum CliError {
     /// The robot could not be loaded.
     #[error(transparent)]
     Robot(Box<KinematicsError>),
+    /// The robot's collision geometry could not be built.
+    #[error("collision geometry: {0}")]
+    Collision(#[from] nullspace_objectives::ObjectiveError),
     /// The figures or the report could not be drawn.
     #[error("figures: {0}")]
     Figures(#[from] nullspace_report::ReportError),

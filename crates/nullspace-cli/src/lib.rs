@@ -6,6 +6,7 @@
 pub mod commands;
 mod error;
 pub mod output;
+pub mod warnings;
 
 /// Scenario files, now the `nullspace-scenario` library; re-exported for the CLI's callers.
 pub use nullspace_scenario as scenario;
@@ -59,7 +60,10 @@ pub struct RobotArgs {
 
 impl RobotArgs {
     fn load(&self) -> Result<nullspace_kinematics::Robot, CliError> {
-        commands::inspect::robot(&self.robot, self.base.as_deref(), self.tip.as_deref())
+        let robot =
+            commands::inspect::robot(&self.robot, self.base.as_deref(), self.tip.as_deref())?;
+        warnings::print(&robot);
+        Ok(robot)
     }
 }
 
@@ -98,7 +102,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Load a robot and print its chain, coordinates, inputs and limits, or why it cannot load.
+    /// Load a robot and print its chain, coordinates, inputs, limits and collision bodies, or
+    /// why it cannot load; skipped mesh shapes are warnings on standard error.
     Check {
         /// The robot and its chain.
         #[command(flatten)]
@@ -208,7 +213,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 commands::inspect::inspect_text(&robot, &q)
             }
         }
-        Command::Check { robot } => Ok(commands::inspect::check_text(&robot.load()?)),
+        Command::Check { robot } => commands::check::check_text(&robot.load()?),
         Command::Bench {
             target,
             base,

@@ -239,8 +239,8 @@ pub enum MeshProblem {
     },
     /// A `package://` name with no search path to look in.
     #[error(
-        "package `{package}` cannot be found: no search path (set `mesh_paths` in robot.toml, \
-         or ROS_PACKAGE_PATH, to folders that contain a `{package}` folder)"
+        "package `{package}` not found: no search path (set `mesh_paths` in robot.toml or \
+         ROS_PACKAGE_PATH to a folder holding `{package}`)"
     )]
     NoSearchPath {
         /// The package named.

@@ -11,8 +11,8 @@ use crate::MeshIssue;
 pub enum LoadWarning {
     /// A mesh collision shape was skipped: collision avoidance does not see it.
     #[error(
-        "{0}; the shape is skipped, so collision avoidance does not see it (set \
-         collision.strict_geometry = true in robot.toml to make this an error)"
+        "{0}; skipped: collision avoidance does not see it (collision.strict_geometry = true \
+         in robot.toml makes this an error)"
     )]
     MeshSkipped(Box<MeshIssue>),
 }

@@ -130,6 +130,7 @@ pub fn bench(options: &BenchOptions) -> Result<String, CliError> {
             options.base.as_deref(),
             options.tip.as_deref(),
         )?;
+        crate::warnings::print(&robot);
         bench_robot(robot, budget)?
     };
     let build = if cfg!(debug_assertions) {
@@ -202,6 +203,7 @@ fn bench_scenario(
         let mut sets = sets.to_vec();
         sets.push(format!("solver={:?}", solver.name()));
         let scenario = Scenario::load(path, &sets)?;
+        crate::warnings::print(&scenario.robot);
         let (summary, log) = scenario.run(|_, _| {})?;
         let (mut controller, trajectories) = scenario.simulation()?.into_parts();
         let period = scenario.spec.period;

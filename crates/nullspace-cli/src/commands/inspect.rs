@@ -1,10 +1,10 @@
-//! `nullspace inspect` and `nullspace check`: what a robot is, and where its tool is.
+//! `nullspace inspect`: where a robot's tool is, and its Jacobian.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use nalgebra::DMatrix;
-use nullspace_kinematics::{JointKind, KinematicModel, Robot, load_robot};
+use nullspace_kinematics::{KinematicModel, Robot, load_robot};
 use serde_json::json;
 
 use crate::CliError;
@@ -112,80 +112,4 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
         }
     }
     Ok(out)
-}
-
-/// `nullspace check`: the chain, coordinates, inputs and limits.
-pub fn check_text(robot: &Robot) -> String {
-    let mut out = String::new();
-    let chain = robot.chain();
-    let _ = writeln!(out, "robot {}: OK", robot.name());
-    let _ = writeln!(
-        out,
-        "base   {} on link `{}`",
-        robot.base_kind(),
-        chain.base_link
-    );
-    let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
-    if robot.tip_links().len() > 1 {
-        let tips: Vec<String> = robot.tip_links().iter().map(|t| format!("`{t}`")).collect();
-        let _ = writeln!(out, "tips   {} (one tree)", tips.join(", "));
-    }
-    let what = if chain.is_serial() { "chain" } else { "tree " };
-    let _ = writeln!(out, "{what}  {} moving joints", chain.joints.len());
-    let _ = writeln!(
-        out,
-        "links  {} (frames for [[tasks]]): {}",
-        robot.link_names().len(),
-        robot.link_names().join(", ")
-    );
-    let width = robot
-        .coordinate_names()
-        .iter()
-        .chain(robot.input_names())
-        .map(|n| n.len())
-        .max()
-        .unwrap_or(0)
-        .max(8);
-    for joint in &chain.joints {
-        let kind = match joint.kind {
-            JointKind::Revolute => "revolute",
-            JointKind::Prismatic => "prismatic",
-        };
-        let t = joint.origin.translation.vector;
-        let a = joint.axis;
-        let _ = writeln!(
-            out,
-            "  {:<width$} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
-            joint.name, kind, t.x, t.y, t.z, a.x, a.y, a.z
-        );
-    }
-    let limits = robot.limits();
-    let _ = writeln!(out, "coordinates ({}):", robot.nq());
-    for (i, name) in robot.coordinate_names().iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "  {:<width$} [{}, {}]",
-            name,
-            fmt_limit(limits.position_lower[i]),
-            fmt_limit(limits.position_upper[i])
-        );
-    }
-    let _ = writeln!(out, "inputs ({}):", robot.nv());
-    for (i, name) in robot.input_names().iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "  {:<width$} |v| <= {}",
-            name,
-            fmt_limit(limits.velocity[i])
-        );
-    }
-    out
-}
-
-fn fmt_limit(x: f64) -> String {
-    if x.is_infinite() {
-        if x > 0.0 { "inf".into() } else { "-inf".into() }
-    } else {
-        format!("{x:.4}")
-    }
 }

@@ -1,6 +1,7 @@
 //! The subcommands.
 
 pub mod bench;
+pub mod check;
 pub mod compare;
 pub mod inspect;
 pub mod report;

@@ -57,6 +57,7 @@ pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
         sets.push(format!("plant={plant:?}"));
     }
     let scenario = Scenario::load(&options.scenario, &sets)?;
+    crate::warnings::print(&scenario.robot);
     let (summary, log) = scenario.run(progress_bar())?;
     Ok(result(&scenario, &sets, summary, log))
 }

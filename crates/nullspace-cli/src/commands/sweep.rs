@@ -150,6 +150,7 @@ fn run_point(
             .map(|(a, v)| format!("{}={v}", a.key)),
     );
     let scenario = Scenario::load(&options.scenario, &sets)?;
+    crate::warnings::print(&scenario.robot);
     let (summary, log) = scenario.run(|_, _| {})?;
     let result = run::result(&scenario, &sets, summary, log);
     let mut files = run::files(&result, prefix);

@@ -1,0 +1,169 @@
+//! `nullspace check`: what a robot is: its chain, coordinates, inputs, limits and the collision
+//! bodies that obstacle avoidance sees.
+
+use std::fmt::Write as _;
+
+use nullspace_kinematics::{JointKind, KinematicModel, Primitive, Robot, ShapeSource};
+use nullspace_objectives::CollisionModel;
+
+use crate::CliError;
+
+/// `nullspace check`: the chain, coordinates, inputs, limits and collision bodies.
+pub fn check_text(robot: &Robot) -> Result<String, CliError> {
+    let mut out = String::new();
+    let chain = robot.chain();
+    let _ = writeln!(out, "robot {}: OK", robot.name());
+    let _ = writeln!(
+        out,
+        "base   {} on link `{}`",
+        robot.base_kind(),
+        chain.base_link
+    );
+    let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
+    if robot.tip_links().len() > 1 {
+        let tips: Vec<String> = robot.tip_links().iter().map(|t| format!("`{t}`")).collect();
+        let _ = writeln!(out, "tips   {} (one tree)", tips.join(", "));
+    }
+    let what = if chain.is_serial() { "chain" } else { "tree " };
+    let _ = writeln!(out, "{what}  {} moving joints", chain.joints.len());
+    let _ = writeln!(
+        out,
+        "links  {} (frames for [[tasks]]): {}",
+        robot.link_names().len(),
+        robot.link_names().join(", ")
+    );
+    let width = robot
+        .coordinate_names()
+        .iter()
+        .chain(robot.input_names())
+        .map(|n| n.len())
+        .max()
+        .unwrap_or(0)
+        .max(8);
+    for joint in &chain.joints {
+        let kind = match joint.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        let t = joint.origin.translation.vector;
+        let a = joint.axis;
+        let _ = writeln!(
+            out,
+            "  {:<width$} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
+            joint.name, kind, t.x, t.y, t.z, a.x, a.y, a.z
+        );
+    }
+    let limits = robot.limits();
+    let _ = writeln!(out, "coordinates ({}):", robot.nq());
+    for (i, name) in robot.coordinate_names().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  {:<width$} [{}, {}]",
+            name,
+            fmt_limit(limits.position_lower[i]),
+            fmt_limit(limits.position_upper[i])
+        );
+    }
+    let _ = writeln!(out, "inputs ({}):", robot.nv());
+    for (i, name) in robot.input_names().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  {:<width$} |v| <= {}",
+            name,
+            fmt_limit(limits.velocity[i])
+        );
+    }
+    bodies(&mut out, robot)?;
+    Ok(out)
+}
+
+fn fmt_limit(x: f64) -> String {
+    if x.is_infinite() {
+        if x > 0.0 { "inf".into() } else { "-inf".into() }
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// One line per collision body: link, shape, size and where it comes from, as the collision
+/// layer builds it (meshes as convex hulls).
+fn bodies(out: &mut String, robot: &Robot) -> Result<(), CliError> {
+    let model = CollisionModel::new(robot, Vec::new())?;
+    let shapes = robot.collision_shapes();
+    let skipped = robot.warnings().len();
+    let _ = write!(out, "collision bodies ({})", shapes.len());
+    if skipped > 0 {
+        let _ = write!(out, "; {skipped} skipped (see the warnings)");
+    }
+    let _ = writeln!(out, ":");
+    if shapes.is_empty() {
+        let _ = writeln!(out, "  none: obstacle avoidance sees nothing of this robot");
+        return Ok(());
+    }
+    let rows: Vec<[String; 4]> = shapes
+        .iter()
+        .zip(model.bodies())
+        .map(|(shape, body)| {
+            let link = robot
+                .link_names()
+                .get(shape.link)
+                .cloned()
+                .unwrap_or_default();
+            let (kind, size) = match &shape.primitive {
+                Primitive::Box { size } => (
+                    "box",
+                    format!("{:.4} x {:.4} x {:.4} m", size.x, size.y, size.z),
+                ),
+                Primitive::Cylinder { radius, length } => (
+                    "cylinder",
+                    format!("radius {radius:.4} m, length {length:.4} m"),
+                ),
+                Primitive::Sphere { radius } => ("sphere", format!("radius {radius:.4} m")),
+                Primitive::Capsule { radius, length } => (
+                    "capsule",
+                    format!("radius {radius:.4} m, length {length:.4} m"),
+                ),
+                Primitive::Mesh(_) => ("mesh hull", hull_size(body)),
+            };
+            let source = match (&shape.primitive, shape.source) {
+                (Primitive::Mesh(mesh), _) => format!("mesh {}", mesh.path().display()),
+                (_, ShapeSource::Urdf) => "URDF collision".into(),
+                (_, ShapeSource::Footprint) => "manifest footprint".into(),
+                (_, ShapeSource::ManifestCapsule) => "manifest capsule".into(),
+            };
+            [link, kind.to_string(), size, source]
+        })
+        .collect();
+    let width = |i: usize| rows.iter().map(|r| r[i].len()).max().unwrap_or(0);
+    let (w0, w1, w2) = (width(0).max(4), width(1).max(5), width(2).max(4));
+    let _ = writeln!(
+        out,
+        "  {:<w0$} {:<w1$} {:<w2$} source",
+        "link", "shape", "size"
+    );
+    for [link, kind, size, source] in &rows {
+        let _ = writeln!(out, "  {link:<w0$} {kind:<w1$} {size:<w2$} {source}");
+    }
+    Ok(())
+}
+
+/// A hull's vertex count (and what simplification did) and the sides of its bounding box.
+fn hull_size(body: &nullspace_objectives::Body) -> String {
+    let e = body.extents();
+    let box_sides = format!("box {:.4} x {:.4} x {:.4} m", e.x, e.y, e.z);
+    let Some(hull) = body.hull() else {
+        return box_sides;
+    };
+    let mut vertices = if hull.vertices < hull.exact_vertices {
+        format!(
+            "{} vertices (of {}, dilated {:.4} m)",
+            hull.vertices, hull.exact_vertices, hull.border
+        )
+    } else {
+        format!("{} vertices", hull.vertices)
+    };
+    if hull.thickening > 0.0 {
+        let _ = write!(vertices, " (flat mesh, thickened {:.4} m)", hull.thickening);
+    }
+    format!("{vertices}, {box_sides}")
+}
