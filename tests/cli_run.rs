@@ -400,5 +400,5 @@ fn every_shipped_scenario_runs_with_both_solvers() {
             }
         }
     }
-    assert!(count >= 6, "found {count} scenarios");
+    assert!(count >= 10, "found {count} scenarios");
 }
