@@ -310,10 +310,7 @@ fn flat_and_degenerate_clouds_still_give_a_body() {
         let robot = robot_with(MeshPoints::new(cloud, "flat.stl"), Isometry3::identity());
         let model = CollisionModel::new(&robot, Vec::new()).unwrap();
         let thickening = model.bodies()[0].hull().unwrap().thickening;
-        assert!(
-            thickening >= THICKENING && thickening < 1e-3,
-            "{thickening}"
-        );
+        assert!((THICKENING..1e-3).contains(&thickening), "{thickening}");
         let d = probe(&robot, Vector3::new(0.0, 0.0, above));
         assert!((d - 0.1).abs() <= thickening + 1e-9, "{d}");
     }
