@@ -2,7 +2,8 @@
 //! from its URDF (tool position; + base heading toward the tool; + posture of `q2`) and the
 //! dual-arm Panda (relative pose of the hands; + position of the left hand; + posture of four
 //! joints), with the closed form, the QP on its fast path, and the QP with a position limit
-//! active (Clarabel runs). Each case checks in its setup which path the solver took.
+//! active (Clarabel's hierarchy, and the active set's). Each case checks in its setup which
+//! path the solver took.
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -16,7 +17,7 @@ use nullspace_objectives::tasks::{
     TaskTarget,
 };
 use nullspace_objectives::{BuildContext, Scalar};
-use nullspace_solvers::{ClarabelQp, PseudoInverse, RedundancySolver};
+use nullspace_solvers::{ActiveSetQp, ClarabelQp, PseudoInverse, RedundancySolver};
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 const PERIOD: f64 = 0.1;
@@ -31,6 +32,8 @@ enum Solver {
     QpFastPath,
     /// `ClarabelQp::default()` with a position limit active: Clarabel answers.
     QpActive,
+    /// `ActiveSetQp::default()` with the same limit active: the dense active set answers.
+    ActiveSet,
 }
 
 impl Solver {
@@ -39,6 +42,7 @@ impl Solver {
             Solver::ClosedForm => "pinv",
             Solver::QpFastPath => "qp_fast_path",
             Solver::QpActive => "qp_clarabel",
+            Solver::ActiveSet => "qp_active_set",
         }
     }
 
@@ -46,6 +50,7 @@ impl Solver {
         match self {
             Solver::ClosedForm => Box::new(PseudoInverse::default()),
             Solver::QpFastPath | Solver::QpActive => Box::new(ClarabelQp::default()),
+            Solver::ActiveSet => Box::new(ActiveSetQp::default()),
         }
     }
 }
@@ -183,7 +188,7 @@ struct Case<'a> {
 
 fn bench_case(c: &mut Criterion, case: &Case<'_>, levels: usize, solver: Solver) {
     let q = match solver {
-        Solver::QpActive => case.at_limit,
+        Solver::QpActive | Solver::ActiveSet => case.at_limit,
         Solver::ClosedForm | Solver::QpFastPath => case.relaxed,
     };
     let (entries, targets) = (case.stack)(case.model.as_ref(), q, levels);
@@ -202,7 +207,7 @@ fn bench_case(c: &mut Criterion, case: &Case<'_>, levels: usize, solver: Solver)
     assert_eq!(output.report.bound_violations, 0, "{name}");
     assert_eq!(
         output.report.closed_form,
-        !matches!(solver, Solver::QpActive),
+        !matches!(solver, Solver::QpActive | Solver::ActiveSet),
         "{name}: which path answered"
     );
     c.bench_function(&name, |b| {
@@ -262,7 +267,12 @@ fn bench(c: &mut Criterion) {
         },
     ];
     for case in &cases {
-        for solver in [Solver::ClosedForm, Solver::QpFastPath, Solver::QpActive] {
+        for solver in [
+            Solver::ClosedForm,
+            Solver::QpFastPath,
+            Solver::QpActive,
+            Solver::ActiveSet,
+        ] {
             for levels in 1..=3 {
                 bench_case(c, case, levels, solver);
             }
