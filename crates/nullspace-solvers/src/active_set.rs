@@ -3,7 +3,7 @@
 
 use nalgebra::DVector;
 
-use crate::dual_active_set::DualActiveSet;
+use crate::dual_active_set::{DualActiveSet, Level};
 use crate::polish::Polisher;
 use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::qp::{FastPath, fast_path};
@@ -146,7 +146,12 @@ impl RedundancySolver for ActiveSetQp {
             iterations: engine.iterations,
         };
         engine
-            .solve(problem, hard, self.settings.rho, self.settings.max_iter)
+            .solve(
+                problem,
+                Level::single(problem.task_rows(), hard),
+                self.settings.rho,
+                self.settings.max_iter,
+            )
             .map_err(|status| failed(status, engine))?;
         if !engine.certify(problem) {
             return Err(failed(QpFailure::NumericalError, engine));

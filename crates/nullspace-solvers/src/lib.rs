@@ -28,6 +28,8 @@ mod dual_active_set;
 mod error;
 mod hierarchy;
 #[cfg(feature = "qp")]
+mod lexicographic;
+#[cfg(feature = "qp")]
 mod polish;
 mod problem;
 mod pseudo_inverse;

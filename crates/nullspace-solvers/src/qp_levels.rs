@@ -28,13 +28,9 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DVector;
 
 use crate::clarabel_glue::{clarabel_settings, diagonal, push_input_columns, restart_clock};
+use crate::lexicographic::{BAND, Progress, Sequence};
 use crate::polish::Polisher;
-use crate::pseudo_inverse::{bound_violations, row_violations};
-use crate::report::{LevelReport, LevelReports};
 use crate::{QpFailure, QpSettings, SolveReport, SolveStatus, SolverError, VelocityProblem};
-
-/// Relative half-width of the band the slacks of the levels above may move in.
-pub(crate) const BAND: f64 = 1e-7;
 
 /// The shape one level's Clarabel solver was built for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,12 +71,7 @@ pub(crate) struct LevelQp {
     q: Vec<f64>,
     a_values: Vec<f64>,
     b: Vec<f64>,
-    /// The slack each task row reached at its own level (0 for hard rows).
-    slacks: Vec<f64>,
-    answer: DVector<f64>,
-    violated: Vec<usize>,
-    row_values: DVector<f64>,
-    residual: DVector<f64>,
+    sequence: Sequence,
 }
 
 impl LevelQp {
@@ -94,159 +85,98 @@ impl LevelQp {
         closed: Option<SolveReport>,
         polisher: &mut Polisher,
     ) -> Result<SolveReport, SolverError> {
-        let (m, n) = problem.jacobian.shape();
-        let count = problem.level_count();
-        if self.solvers.len() < count {
-            self.solvers.resize_with(count, || None);
-        }
-        self.slacks.resize(m, 0.0);
-        self.slacks.fill(0.0);
-        if self.answer.len() != n {
-            self.answer = DVector::zeros(n);
-        }
-        let hard_rows = if settings.hard {
-            problem.level_rows(0).len()
-        } else {
-            0
+        self.sequence.start(problem);
+        let hard_rows = hard_rows(settings, problem);
+        let mut progress = Progress {
+            status: SolveStatus::Solved,
+            iterations: 0,
+            solved_levels: 0,
         };
-        let (mut status, mut iterations, mut solved_levels) = (SolveStatus::Solved, 0, 0);
-        for k in 0..count {
-            let rows = problem.level_rows(k);
-            let shape = LevelShape {
-                inputs: n,
-                rows: problem.constraint_bound.len(),
-                above: rows.start,
-                level: rows.len(),
-                hard_rows,
-            };
-            self.write_data(settings, problem, shape);
-            let reusable = matches!(&self.solvers[k], Some((built, _)) if *built == shape);
-            if !reusable {
-                let solver = self.build(settings, shape)?;
-                self.solvers[k] = Some((shape, solver));
-            }
-            let Some((_, solver)) = self.solvers[k].as_mut() else {
-                return Err(SolverError::QpSetup("level solver missing".into()));
-            };
-            if reusable {
-                update(solver, &self.p_values, &self.q, &self.a_values, &self.b)?;
-            }
-            restart_clock(solver);
-            solver.solve();
-            let solution = &solver.solution;
-            iterations += solution.iterations;
-            let finite = solution.x.iter().all(|x| x.is_finite());
-            let level_status = match solution.status {
-                SolverStatus::Solved if finite => SolveStatus::Solved,
-                SolverStatus::AlmostSolved if finite => SolveStatus::AlmostSolved,
-                other if k == 0 => {
+        for k in 0..problem.level_count() {
+            let (outcome, iterations) = self.solve_level(settings, problem, k, hard_rows, None)?;
+            progress.iterations += iterations;
+            let level_status = match outcome {
+                Ok(status) => status,
+                Err(status) if k == 0 => {
                     return Err(SolverError::QpFailed {
-                        status: if finite {
-                            QpFailure::from(other)
-                        } else {
-                            QpFailure::NumericalError
-                        },
-                        iterations,
+                        status,
+                        iterations: progress.iterations,
                     });
                 }
                 // A lower level failed: the answer of the levels above stands.
-                _ => {
-                    status = SolveStatus::AlmostSolved;
+                Err(_) => {
+                    progress.status = SolveStatus::AlmostSolved;
                     break;
                 }
             };
             // Strictness guard: a lower level whose answer left the band of the levels above
             // (reduced accuracy) is dropped, and the answer of the levels above stands.
-            if k > 0 && !holds_levels_above(problem, &solution.x[..n], &self.slacks[..rows.start]) {
-                status = SolveStatus::AlmostSolved;
+            let x = match self.solvers.get(k) {
+                Some(Some((_, solver))) => &solver.solution.x[..],
+                _ => &[],
+            };
+            if !self.sequence.accept(problem, k, hard_rows, x) {
+                progress.status = SolveStatus::AlmostSolved;
                 break;
             }
             if level_status == SolveStatus::AlmostSolved {
-                status = SolveStatus::AlmostSolved;
+                progress.status = SolveStatus::AlmostSolved;
             }
-            for r in rows.clone() {
-                if r >= hard_rows {
-                    self.slacks[r] = solution.x[n + r - hard_rows];
-                }
-            }
-            self.answer.copy_from_slice(&solution.x[..n]);
-            solved_levels = k + 1;
+            progress.solved_levels = k + 1;
         }
-        for (i, vi) in v.iter_mut().enumerate() {
-            *vi = self.answer[i].clamp(problem.lower[i], problem.upper[i]);
-        }
-        let polished = solved_levels == count
-            && match polisher.polish(problem, v) {
-                Some(exact) => {
-                    // Within 1e-12 of the box; clamped so that every bound holds exactly.
-                    for (i, vi) in v.iter_mut().enumerate() {
-                        *vi = exact[i].clamp(problem.lower[i], problem.upper[i]);
-                    }
-                    true
-                }
-                None => false,
-            };
-        let report = self.report(problem, v, closed, status, iterations, solved_levels);
-        Ok(if polished {
-            without_slack(report)
-        } else {
-            report
-        })
+        Ok(self.sequence.finish(problem, v, closed, progress, polisher))
     }
 
-    fn report(
+    /// Solves level `k` with Clarabel, the levels above held at `slacks` (the slack each task
+    /// row reached at its own level; `None`: the ones this hierarchy reached). Returns the
+    /// level's status (or why Clarabel stopped) and its iterations; the answer `x = (v, s)` is
+    /// then the solution of level `k`'s solver.
+    pub(crate) fn solve_level(
         &mut self,
+        settings: &QpSettings,
         problem: &VelocityProblem,
-        v: &DVector<f64>,
-        closed: Option<SolveReport>,
-        status: SolveStatus,
-        iterations: u32,
-        solved_levels: usize,
-    ) -> SolveReport {
-        let m = problem.task_rows();
-        if self.residual.len() != m {
-            self.residual = DVector::zeros(m);
+        k: usize,
+        hard_rows: usize,
+        slacks: Option<&[f64]>,
+    ) -> Result<(Result<SolveStatus, QpFailure>, u32), SolverError> {
+        if let Some(slacks) = slacks {
+            self.sequence.slacks.clear();
+            self.sequence.slacks.extend_from_slice(slacks);
         }
-        self.residual.copy_from(&problem.task_velocity);
-        self.residual.gemv(1.0, &problem.jacobian, v, -1.0);
-        let mut levels = LevelReports::default();
-        let mut slack_squared = 0.0;
-        for k in 0..problem.level_count() {
-            let rows = problem.level_rows(k);
-            let residual = self.residual.rows(rows.start, rows.len()).norm();
-            let task = problem.task_velocity.rows(rows.start, rows.len()).norm();
-            let mut level = LevelReport::new(rows.len(), residual, task);
-            level.projected_min_singular_value = closed
-                .and_then(|c| c.levels.get(k).map(|l| l.projected_min_singular_value))
-                .unwrap_or(f64::NAN);
-            let slack = if k < solved_levels {
-                self.slacks[rows].iter().map(|s| s * s).sum::<f64>()
-            } else {
-                f64::NAN
-            };
-            slack_squared += slack;
-            level.slack_norm = slack.sqrt();
-            levels.push(level);
+        if self.solvers.len() <= k {
+            self.solvers.resize_with(k + 1, || None);
         }
-        let (bound_count, worst_bound) = bound_violations(problem, v, &mut self.violated);
-        if self.row_values.len() != problem.constraint_bound.len() {
-            self.row_values = DVector::zeros(problem.constraint_bound.len());
+        let rows = problem.level_rows(k);
+        let shape = LevelShape {
+            inputs: problem.inputs(),
+            rows: problem.constraint_bound.len(),
+            above: rows.start,
+            level: rows.len(),
+            hard_rows,
+        };
+        self.write_data(settings, problem, shape);
+        let reusable = matches!(&self.solvers[k], Some((built, _)) if *built == shape);
+        if !reusable {
+            let solver = self.build(settings, shape)?;
+            self.solvers[k] = Some((shape, solver));
         }
-        let (row_count, worst_row) = row_violations(problem, v, &mut self.row_values);
-        SolveReport {
-            status,
-            iterations,
-            closed_form: false,
-            damping: 0.0,
-            min_eigenvalue: closed.map_or(f64::NAN, |c| c.min_eigenvalue),
-            residual_norm: self.residual.norm(),
-            slack_norm: slack_squared.sqrt(),
-            bound_violations: bound_count,
-            worst_bound_violation: worst_bound,
-            row_violations: row_count,
-            worst_row_violation: worst_row,
-            levels,
+        let Some((_, solver)) = self.solvers[k].as_mut() else {
+            return Err(SolverError::QpSetup("level solver missing".into()));
+        };
+        if reusable {
+            update(solver, &self.p_values, &self.q, &self.a_values, &self.b)?;
         }
+        restart_clock(solver);
+        solver.solve();
+        let solution = &solver.solution;
+        let finite = solution.x.iter().all(|x| x.is_finite());
+        let status = match solution.status {
+            SolverStatus::Solved if finite => Ok(SolveStatus::Solved),
+            SolverStatus::AlmostSolved if finite => Ok(SolveStatus::AlmostSolved),
+            _ if !finite => Err(QpFailure::NumericalError),
+            other => Err(QpFailure::from(other)),
+        };
+        Ok((status, solution.iterations))
     }
 
     /// Writes P, q, A, b of the level of `shape` (fixed sparsity per shape; module docs).
@@ -268,7 +198,9 @@ impl LevelQp {
                 .map(|(w, v0)| -w * v0),
         );
         self.q.extend(slack_rows.clone().map(|r| {
-            -rho * problem.task_weights[r] * self.slacks[r] * f64::from(u8::from(r < shape.above))
+            -rho * problem.task_weights[r]
+                * self.sequence.slacks[r]
+                * f64::from(u8::from(r < shape.above))
         }));
         self.a_values.clear();
         for j in 0..n {
@@ -296,8 +228,9 @@ impl LevelQp {
         let band = |r: usize| BAND * (1.0 + problem.task_velocity[r].abs());
         let above = hard..shape.above.max(hard);
         self.b
-            .extend(above.clone().map(|r| self.slacks[r] + band(r)));
-        self.b.extend(above.map(|r| -(self.slacks[r] - band(r))));
+            .extend(above.clone().map(|r| self.sequence.slacks[r] + band(r)));
+        self.b
+            .extend(above.map(|r| -(self.sequence.slacks[r] - band(r))));
     }
 
     /// Builds the Clarabel solver of the level of `shape` from the value buffers.
@@ -345,29 +278,6 @@ impl LevelQp {
     }
 }
 
-/// A polished answer has no slack: each level's slack is its residual.
-fn without_slack(mut report: SolveReport) -> SolveReport {
-    let mut total = 0.0;
-    for k in 0..report.levels.len() {
-        if let Some(level) = report.levels.get_mut(k) {
-            level.slack_norm = level.residual_norm;
-            total += level.residual_norm * level.residual_norm;
-        }
-    }
-    report.slack_norm = f64::sqrt(total);
-    report
-}
-
-/// Whether `v` keeps every task row above (one per slack in `slacks`) within twice its band of
-/// the slack its level reached.
-fn holds_levels_above(problem: &VelocityProblem, v: &[f64], slacks: &[f64]) -> bool {
-    slacks.iter().enumerate().all(|(r, &slack)| {
-        let achieved: f64 = (0..v.len()).map(|j| problem.jacobian[(r, j)] * v[j]).sum();
-        let band = BAND * (1.0 + problem.task_velocity[r].abs());
-        (problem.task_velocity[r] - achieved - slack).abs() <= 2.0 * band
-    })
-}
-
 /// Updates a built solver's data in place (same sparsity). Clarabel takes its value updates
 /// as sized types, hence `&Vec`.
 #[allow(clippy::ptr_arg)]
@@ -384,4 +294,13 @@ fn update(
     solver.update_A(a).map_err(setup)?;
     solver.update_b(b).map_err(setup)?;
     Ok(())
+}
+
+/// The leading task rows without slack: level 1's when `settings.hard`, else none.
+pub(crate) fn hard_rows(settings: &QpSettings, problem: &VelocityProblem) -> usize {
+    if settings.hard {
+        problem.level_rows(0).len()
+    } else {
+        0
+    }
 }

@@ -1,14 +1,18 @@
 //! The dual active-set engine behind `ActiveSetQp` (Goldfarb and Idnani, "A numerically
 //! stable dual method for solving strictly convex quadratic programs", Math. Programming 27,
-//! 1983), written for the one-level velocity QP.
+//! 1983), written for the velocity QP and for each level of its lexicographic hierarchy.
 //!
-//! Variables `x = (v, s)` (`s`, the task slack, only without `hard`); the Hessian is diagonal,
-//! `D = diag(M, rho W)`, and `g = (-M v0, 0)`. In the scaled variables `y = D^(1/2) x` the
-//! problem is `min 1/2 |y|^2 + gt^T y` with `gt = D^(-1/2) g`, task equalities `c_e^T y = b_e`
-//! and inequalities `c_i^T y <= b_i` (upper bounds, lower bounds, rows `G v <= h`), each
-//! normal scaled as `c = D^(-1/2) a`. The active normals `B = [c_1 .. c_k]` are kept as a QR
-//! factorisation `B = Q R` (modified Gram-Schmidt, orthogonalised twice): adding a constraint
-//! appends a column (`O(N k)`), dropping one re-orthogonalises the columns after it.
+//! Variables `x = (v, s)` (`s`, one slack per soft task row of the [`Level`] posed); the
+//! Hessian is diagonal, `D = diag(M, rho W)`, and `g = (-M v0, -rho W s*)` (`s*` the slacks the
+//! levels above reached, 0 for the rows of the level itself). In the scaled variables `y =
+//! D^(1/2) x` the problem is `min 1/2 |y|^2 + gt^T y` with `gt = D^(-1/2) g`, task equalities
+//! `c_e^T y = b_e` and inequalities `c_i^T y <= b_i` (upper bounds, lower bounds, rows `G v <=
+//! h`, the band of each slack above), each normal scaled as `c = D^(-1/2) a`. The active
+//! normals `B = [c_1 .. c_k]` are kept as a QR factorisation `B = Q R` (modified Gram-Schmidt,
+//! orthogonalised twice): adding a constraint appends a column (`O(N k)`), dropping one
+//! re-orthogonalises the columns after it. Keeping the slacks as variables keeps `D` diagonal
+//! (no Cholesky) and the scaled normals well conditioned however large `rho` is; eliminating
+//! them would give the dense Hessian `M + rho J^T W J`, with condition number about `rho`.
 //!
 //! The method starts from the unconstrained minimum `y = -gt`, adds the task equalities (full
 //! steps; a dependent equality is skipped when consistent and proves infeasibility when not),
@@ -21,6 +25,11 @@
 //! length, so no active set repeats; zero-length steps (degenerate constraints) are bounded by
 //! the iteration limit, which ends the solve as `MaxIterations` rather than cycling.
 
+mod constraints;
+
+pub(crate) use constraints::Level;
+
+use crate::lexicographic::BAND;
 use crate::{QpFailure, VelocityProblem};
 
 /// A constraint counts as violated (and is added) past `ADD_TOLERANCE * scale`, `scale = 1 +
@@ -36,11 +45,17 @@ const DEPENDENT: f64 = 1e-10;
 /// Buffers and warm-start state of the dual active-set method (sized per shape).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct DualActiveSet {
-    shape: (usize, usize, usize, bool),
+    /// `(n, rows, p, hard, above)` the buffers are sized for.
+    shape: (usize, usize, usize, usize, usize),
     n: usize,
+    /// Task rows posed (equalities).
     m: usize,
     p: usize,
-    slack: bool,
+    /// Leading task rows without slack.
+    hard: usize,
+    /// Slacks held in a band (rows `hard..hard + nb`).
+    nb: usize,
+    /// Variables: `n` inputs and `m - hard` slacks.
     dim: usize,
     /// `D^(-1/2)`.
     dis: Vec<f64>,
@@ -59,6 +74,9 @@ pub(crate) struct DualActiveSet {
     step: Vec<f64>,
     u: Vec<f64>,
     row_norm: Vec<f64>,
+    /// The band's centre `s*_r` and half-width `delta_r` per banded slack.
+    targets: Vec<f64>,
+    band: Vec<f64>,
     warm: Vec<usize>,
     /// Iterations (adds and drops) of the last solve.
     pub(crate) iterations: u32,
@@ -69,15 +87,20 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 impl DualActiveSet {
-    fn resize(&mut self, n: usize, m: usize, p: usize, slack: bool) {
-        if self.shape == (n, m, p, slack) && !self.dis.is_empty() {
+    /// Sizes the buffers for `level` of a problem with `n` inputs, `rows` task rows and `p` rows
+    /// `G v <= h` (the level's counts clamped so that `hard <= above <= rows`).
+    fn resize(&mut self, n: usize, rows: usize, p: usize, level: &Level<'_>) {
+        let m = level.rows.min(rows);
+        let hard = level.hard.min(m);
+        let above = level.above.clamp(hard, m);
+        let shape = (n, m, p, hard, above);
+        if self.shape == shape && !self.dis.is_empty() {
             return;
         }
-        self.shape = (n, m, p, slack);
-        (self.n, self.m, self.p, self.slack) = (n, m, p, slack);
-        let dim = n + if slack { m } else { 0 };
+        self.shape = shape;
+        (self.n, self.m, self.p, self.hard, self.nb) = (n, m, p, hard, above - hard);
+        let dim = n + m - hard;
         self.dim = dim;
-        let ids = m + 2 * n + p;
         for buffer in [&mut self.dis, &mut self.gt, &mut self.y, &mut self.x] {
             *buffer = vec![0.0; dim];
         }
@@ -91,83 +114,16 @@ impl DualActiveSet {
         self.r = vec![0.0; dim * dim];
         self.active = Vec::with_capacity(dim + 1);
         self.warm = Vec::with_capacity(dim + 1);
-        self.is_active = vec![false; ids];
+        self.is_active = vec![false; self.ids()];
         self.row_norm = vec![0.0; p];
+        self.targets = vec![0.0; self.nb];
+        self.band = vec![0.0; self.nb];
     }
 
-    /// The iteration limit for a problem of this shape: `max(max_iter, 3 (m + 2 n + p))`.
+    /// The iteration limit for a problem of this shape: `max(max_iter, 3 ids)`, `ids = m + 2 n +
+    /// p + 2 nb` the number of constraints.
     pub(crate) fn limit(&self, max_iter: u32) -> u32 {
-        max_iter.max(3 * (self.m + 2 * self.n + self.p) as u32)
-    }
-
-    /// Writes the scaled normal of constraint `id` into `c`; returns its right-hand side.
-    fn normal(&mut self, problem: &VelocityProblem, id: usize) -> f64 {
-        let (n, m) = (self.n, self.m);
-        self.c.fill(0.0);
-        if id < m {
-            for j in 0..n {
-                self.c[j] = problem.jacobian[(id, j)] * self.dis[j];
-            }
-            if self.slack {
-                self.c[n + id] = self.dis[n + id];
-            }
-            problem.task_velocity[id]
-        } else if id < m + n {
-            let i = id - m;
-            self.c[i] = self.dis[i];
-            problem.upper[i]
-        } else if id < m + 2 * n {
-            let i = id - m - n;
-            self.c[i] = -self.dis[i];
-            -problem.lower[i]
-        } else {
-            let row = id - m - 2 * n;
-            for j in 0..n {
-                self.c[j] = problem.constraint_matrix[(row, j)] * self.dis[j];
-            }
-            problem.constraint_bound[row]
-        }
-    }
-
-    /// `(a^T x - b, 1 + |b| + sum |a_j x_j|)` of constraint `id` at the current `x`.
-    fn value(&self, problem: &VelocityProblem, id: usize) -> (f64, f64) {
-        let (n, m, x) = (self.n, self.m, &self.x);
-        let (mut value, mut scale, b);
-        if id < m {
-            b = problem.task_velocity[id];
-            (value, scale) = (0.0, 0.0);
-            for (j, xj) in x.iter().enumerate().take(n) {
-                let term = problem.jacobian[(id, j)] * xj;
-                value += term;
-                scale += term.abs();
-            }
-            if self.slack {
-                value += x[n + id];
-                scale += x[n + id].abs();
-            }
-        } else if id < m + n {
-            b = problem.upper[id - m];
-            (value, scale) = (x[id - m], x[id - m].abs());
-        } else if id < m + 2 * n {
-            b = -problem.lower[id - m - n];
-            (value, scale) = (-x[id - m - n], x[id - m - n].abs());
-        } else {
-            let row = id - m - 2 * n;
-            b = problem.constraint_bound[row];
-            (value, scale) = (0.0, 0.0);
-            for (j, xj) in x.iter().enumerate().take(n) {
-                let term = problem.constraint_matrix[(row, j)] * xj;
-                value += term;
-                scale += term.abs();
-            }
-        }
-        (value - b, 1.0 + b.abs() + scale)
-    }
-
-    fn is_bound_infinite(&self, problem: &VelocityProblem, id: usize) -> bool {
-        let (n, m) = (self.n, self.m);
-        (m..m + n).contains(&id) && problem.upper[id - m] == f64::INFINITY
-            || (m + n..m + 2 * n).contains(&id) && problem.lower[id - m - n] == f64::NEG_INFINITY
+        max_iter.max(3 * self.ids() as u32)
     }
 
     fn update_x(&mut self) {
@@ -245,19 +201,6 @@ impl DualActiveSet {
         self.update_x();
     }
 
-    fn rhs(&self, problem: &VelocityProblem, id: usize) -> f64 {
-        let (n, m) = (self.n, self.m);
-        if id < m {
-            problem.task_velocity[id]
-        } else if id < m + n {
-            problem.upper[id - m]
-        } else if id < m + 2 * n {
-            -problem.lower[id - m - n]
-        } else {
-            problem.constraint_bound[id - m - 2 * n]
-        }
-    }
-
     /// Removes active slot `slot` and re-orthogonalises the columns after it.
     fn drop_slot(&mut self, problem: &VelocityProblem, slot: usize) -> Result<(), QpFailure> {
         let id = self.active.remove(slot);
@@ -284,17 +227,18 @@ impl DualActiveSet {
         self.lam[k] = multiplier;
     }
 
-    /// Solves the problem (`hard`: no slack); the answer is in `x`. `rho` weighs the slack.
+    /// Solves `level` of `problem` (see [`Level`]); the answer is in `x`. `rho` weighs the slack.
     pub(crate) fn solve(
         &mut self,
         problem: &VelocityProblem,
-        hard: bool,
+        level: Level<'_>,
         rho: f64,
         max_iter: u32,
     ) -> Result<(), QpFailure> {
-        let (m, n) = problem.jacobian.shape();
+        let n = problem.inputs();
         let p = problem.constraint_bound.len();
-        self.resize(n, m, p, !hard);
+        self.resize(n, problem.task_rows(), p, &level);
+        let (m, hard) = (self.m, self.hard);
         self.iterations = 0;
         let limit = self.limit(max_iter);
         for j in 0..n {
@@ -302,11 +246,18 @@ impl DualActiveSet {
             self.dis[j] = 1.0 / d;
             self.gt[j] = -d * problem.preferred[j];
         }
-        if !hard {
-            for r in 0..m {
-                self.dis[n + r] = 1.0 / (rho * problem.task_weights[r]).sqrt();
-                self.gt[n + r] = 0.0;
-            }
+        for r in hard..m {
+            let weight = rho * problem.task_weights[r];
+            self.dis[n + r - hard] = 1.0 / weight.sqrt();
+            self.gt[n + r - hard] = 0.0;
+        }
+        for t in 0..self.nb {
+            let r = hard + t;
+            let target = level.targets.get(r).copied().unwrap_or(0.0);
+            self.targets[t] = target;
+            self.band[t] = BAND * (1.0 + problem.task_velocity[r].abs());
+            // g = -rho w s*, scaled by D^(-1/2) = (rho w)^(-1/2).
+            self.gt[n + t] = -(rho * problem.task_weights[r]).sqrt() * target;
         }
         for row in 0..p {
             let norm2: f64 = (0..n)
@@ -371,33 +322,6 @@ impl DualActiveSet {
             }
         }
         result
-    }
-
-    /// The most violated inactive inequality (scaled violation, ties to the lowest index).
-    fn most_violated(&self, problem: &VelocityProblem) -> Option<usize> {
-        let (n, m) = (self.n, self.m);
-        let mut best = None;
-        let mut best_value = 0.0;
-        for id in m..m + 2 * n + self.p {
-            if self.is_active[id] || self.is_bound_infinite(problem, id) {
-                continue;
-            }
-            let (violation, scale) = self.value(problem, id);
-            if violation <= ADD_TOLERANCE * scale {
-                continue;
-            }
-            let length = if id < m + 2 * n {
-                self.dis[(id - m) % n]
-            } else {
-                self.row_norm[id - m - 2 * n]
-            };
-            let scaled = violation / length.max(f64::MIN_POSITIVE);
-            if scaled > best_value {
-                best_value = scaled;
-                best = Some(id);
-            }
-        }
-        best
     }
 
     fn iterate(&mut self, problem: &VelocityProblem, limit: u32) -> Result<(), QpFailure> {
@@ -473,48 +397,5 @@ impl DualActiveSet {
         }
         self.update_x();
         Ok(())
-    }
-
-    /// Checks the KKT conditions of the answer in `x` (see [`CERTIFICATE_TOLERANCE`]).
-    pub(crate) fn certify(&mut self, problem: &VelocityProblem) -> bool {
-        let (n, m, dim) = (self.n, self.m, self.dim);
-        let tolerance = CERTIFICATE_TOLERANCE;
-        // Primal feasibility of every constraint; active ones hold with equality.
-        for id in 0..m + 2 * n + self.p {
-            if self.is_bound_infinite(problem, id) {
-                continue;
-            }
-            let (violation, scale) = self.value(problem, id);
-            let limit = tolerance * scale;
-            let ok = if id < m || self.is_active[id] {
-                violation.abs() <= limit
-            } else {
-                violation <= limit
-            };
-            if !ok || !violation.is_finite() {
-                return false;
-            }
-        }
-        // Dual signs.
-        let k = self.active.len();
-        let largest = self.lam[..k].iter().fold(0.0f64, |a, l| a.max(l.abs()));
-        if (0..k).any(|s| self.active[s] >= m && self.lam[s] < -tolerance * (1.0 + largest)) {
-            return false;
-        }
-        // Stationarity y + gt + B lambda = 0, per component (D^(1/2) times the original one).
-        self.u[..dim].fill(0.0);
-        self.h[..dim].fill(0.0);
-        for s in 0..k {
-            self.normal(problem, self.active[s]);
-            for j in 0..dim {
-                self.u[j] += self.lam[s] * self.c[j];
-                self.h[j] += (self.lam[s] * self.c[j]).abs();
-            }
-        }
-        (0..dim).all(|j| {
-            let residual = self.y[j] + self.gt[j] + self.u[j];
-            let scale = 1.0 + self.y[j].abs() + self.gt[j].abs() + self.h[j];
-            residual.abs() <= tolerance * scale
-        })
     }
 }
