@@ -1,8 +1,10 @@
 //! The certified dense active-set QP: the same problem as `ClarabelQp`, solved in about a
-//! microsecond by a warm-started dual active-set method.
+//! microsecond by a warm-started dual active-set method (with priority levels, one such solve
+//! per level: `active_set_levels`).
 
 use nalgebra::DVector;
 
+use crate::active_set_levels::ActiveSetLevels;
 use crate::dual_active_set::{DualActiveSet, Level};
 use crate::polish::Polisher;
 use crate::pseudo_inverse::{bound_violations, row_violations};
@@ -52,11 +54,23 @@ const POLISH_SLACK: f64 = 1e-3;
 /// removes the `O(1/rho)` slack bias. It is skipped when the slack exceeds `1e-3 (1 + |b|)`
 /// (a task the limits make infeasible, where the polish cannot succeed).
 ///
-/// Problems with several priority levels or non-unit task weights are delegated to
-/// [`ClarabelQp`] with the same settings (its lexicographic hierarchy).
+/// Problems with several priority levels ([`VelocityProblem::set_levels`]) or non-unit task
+/// weights are solved as the same lexicographic sequence as [`ClarabelQp`]'s hierarchy (one QP
+/// per level, the slacks of the levels above held in a band of half-width `1e-7 (1 + |b_r|)`
+/// around the slack their level reached; `hard` makes level 1 an equality), each level by the
+/// same dual active set with its own warm start (that level's active set of the previous
+/// solve), certified by the same KKT check. The closed-form hierarchy is the fast path, and
+/// the last level's answer is polished as Clarabel's is. A level that the active set cannot
+/// certify (numerical failure, iteration limit) is solved by Clarabel instead, and the levels
+/// below it go on with the active set ([`clarabel_levels`](Self::clarabel_levels) counts them;
+/// none in 20,000 random hierarchies); a certified infeasible level 1 is
+/// [`QpFailure::PrimalInfeasible`]. The per-level reports are those of Clarabel's hierarchy.
+/// Each level's iterations are limited as above, so a solve's worst case is fixed by the shape
+/// and the number of levels.
 ///
 /// Buffers are sized on the first solve of a shape (the polish step's on its first polish);
-/// later solves of that shape allocate nothing.
+/// later solves of that shape allocate nothing, with levels too (unless a level falls back to
+/// Clarabel, whose solve allocates).
 ///
 /// ```
 /// use nalgebra::DVector;
@@ -75,7 +89,7 @@ pub struct ActiveSetQp {
     closed_form: PseudoInverse,
     engine: DualActiveSet,
     polisher: Polisher,
-    levels: ClarabelQp,
+    levels: ActiveSetLevels,
     violated: Vec<usize>,
     row_values: DVector<f64>,
     residual: DVector<f64>,
@@ -108,7 +122,7 @@ impl ActiveSetQp {
             closed_form: PseudoInverse::with_damping(damping),
             engine: DualActiveSet::default(),
             polisher: Polisher::default(),
-            levels: ClarabelQp::with_damping(settings, damping),
+            levels: ActiveSetLevels::default(),
             violated: Vec::new(),
             row_values: DVector::zeros(0),
             residual: DVector::zeros(0),
@@ -118,6 +132,12 @@ impl ActiveSetQp {
     /// The settings in use.
     pub fn settings(&self) -> QpSettings {
         self.settings
+    }
+
+    /// How many priority levels of the last solve Clarabel answered because the active set
+    /// could not certify them (0 for a problem without levels; see the type's documentation).
+    pub fn clarabel_levels(&self) -> usize {
+        self.levels.fallbacks()
     }
 }
 
@@ -132,13 +152,15 @@ impl RedundancySolver for ActiveSetQp {
         v: &mut DVector<f64>,
     ) -> Result<SolveReport, SolverError> {
         ClarabelQp::validate_settings(&self.settings)?;
-        if !problem.is_single_level() {
-            return self.levels.solve(problem, v);
-        }
         let closed = match fast_path(&mut self.closed_form, &self.settings, problem, v)? {
             FastPath::Answer(report) => return Ok(report),
             FastPath::Candidate(closed) => closed,
         };
+        if !problem.is_single_level() {
+            return self
+                .levels
+                .solve(&self.settings, problem, v, closed, &mut self.polisher);
+        }
         let hard = self.settings.hard;
         let engine = &mut self.engine;
         let failed = |status, engine: &DualActiveSet| SolverError::QpFailed {

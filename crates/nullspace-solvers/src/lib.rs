@@ -9,7 +9,7 @@
 //! Strict task priorities: [`VelocityProblem::set_levels`] splits the task rows into levels
 //! (level 1 highest) and [`VelocityProblem::task_weights`] weights rows within a level. The
 //! closed form then resolves the levels by recursive null-space projection, the QP as a
-//! lexicographic hierarchy of one Clarabel problem per level; [`SolveReport::levels`] holds a
+//! lexicographic hierarchy of one QP per level (Clarabel's, or the dense active set's); [`SolveReport::levels`] holds a
 //! [`LevelReport`] per level (residual, met, projected singular value, slack).
 //!
 //! Without the `qp` feature the crate depends on nalgebra and thiserror only: the closed form,
@@ -20,6 +20,8 @@
 
 #[cfg(feature = "qp")]
 mod active_set;
+#[cfg(feature = "qp")]
+mod active_set_levels;
 #[cfg(feature = "qp")]
 mod clarabel_glue;
 pub mod dense;

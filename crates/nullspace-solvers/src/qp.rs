@@ -70,11 +70,11 @@ pub struct QpSettings {
 )]
 #[non_exhaustive]
 pub enum QpMethod {
-    /// [`ClarabelQp`], interior point: the reference, and the method of problems with several
-    /// priority levels (the active set hands those to it).
+    /// [`ClarabelQp`], interior point: the reference.
     Clarabel,
     /// [`ActiveSetQp`](crate::ActiveSetQp), a certified dense dual active-set method (the
-    /// default): the same optimum as Clarabel on 100,000 random problems, 20-35x faster.
+    /// default): the same optimum as Clarabel on 100,000 random problems, 20-35x faster; with
+    /// priority levels, the same lexicographic hierarchy with one active-set solve per level.
     #[default]
     ActiveSet,
 }

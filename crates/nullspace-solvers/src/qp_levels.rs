@@ -1,5 +1,7 @@
 //! The hierarchical (lexicographic) QP: one Clarabel problem per priority level (Kanoun et al.
-//! 2011; Escande et al. 2014).
+//! 2011; Escande et al. 2014). `ActiveSetQp` solves the same sequence, each level by the dense
+//! dual active set (`active_set_levels`, with this module's level solve as its fallback); what
+//! both share is in `lexicographic`.
 //!
 //! Level `k` (rows `R_k`, the rows above it `R_<k`) has the variables `v` and one slack per
 //! soft task row of levels `1..k`:
@@ -22,6 +24,10 @@
 //! (BAND is ten times the tolerance), and it is what strictness costs: a lower level can move
 //! a higher level's task velocity by at most `delta_r` per row. A hard level 1 (`hard`) has no
 //! slack at any level: its equality is exactly the one level 1 was solved with.
+//!
+//! The active set's answers are exact to rounding, and it would not need the band; it keeps
+//! it so that both methods solve the same problems (and agree to 1e-6 rather than to the
+//! band's effect on the lower levels).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -130,7 +136,7 @@ impl LevelQp {
     /// Solves level `k` with Clarabel, the levels above held at `slacks` (the slack each task
     /// row reached at its own level; `None`: the ones this hierarchy reached). Returns the
     /// level's status (or why Clarabel stopped) and its iterations; the answer `x = (v, s)` is
-    /// then the solution of level `k`'s solver.
+    /// then [`solution`](Self::solution)`(k)`.
     pub(crate) fn solve_level(
         &mut self,
         settings: &QpSettings,
@@ -177,6 +183,14 @@ impl LevelQp {
             other => Err(QpFailure::from(other)),
         };
         Ok((status, solution.iterations))
+    }
+
+    /// The answer `x = (v, s)` of the last solve of level `k` (empty before one).
+    pub(crate) fn solution(&self, k: usize) -> &[f64] {
+        match self.solvers.get(k) {
+            Some(Some((_, solver))) => &solver.solution.x,
+            _ => &[],
+        }
     }
 
     /// Writes P, q, A, b of the level of `shape` (fixed sparsity per shape; module docs).

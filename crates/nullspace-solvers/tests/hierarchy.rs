@@ -4,7 +4,8 @@
 
 use nalgebra::{DMatrix, DVector};
 use nullspace_solvers::{
-    ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolveStatus, VelocityProblem,
+    ActiveSetQp, ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolveStatus,
+    VelocityProblem,
 };
 use proptest::prelude::*;
 
@@ -287,10 +288,12 @@ fn conflicting() -> VelocityProblem {
 fn a_conflicting_level_is_not_met_and_has_no_freedom() {
     let p = conflicting();
     let qp_settings = QpSettings::default().with_fast_path(false);
-    let mut solvers: [Box<dyn RedundancySolver>; 3] = [
+    let mut solvers: [Box<dyn RedundancySolver>; 5] = [
         Box::new(PseudoInverse::default()),
         Box::new(ClarabelQp::default()),
         Box::new(ClarabelQp::new(qp_settings)),
+        Box::new(ActiveSetQp::default()),
+        Box::new(ActiveSetQp::new(qp_settings)),
     ];
     for solver in solvers.iter_mut() {
         let mut v = DVector::zeros(4);
@@ -357,22 +360,34 @@ fn bad_levels_and_task_weights_are_typed_errors() {
     assert!(p.validate().is_err());
 }
 
-/// `hard`: level 1 is an equality (an impossible level 1 is a failure), lower levels are soft.
+/// `hard`: level 1 is an equality (an impossible level 1 is a failure), lower levels are soft;
+/// for both QP methods.
 #[test]
 fn a_hard_qp_makes_level_one_hard_and_lower_levels_soft() {
     let mut p = conflicting();
     p.upper.fill(0.6);
     let settings = QpSettings::default().with_hard(true);
+    let solvers = || -> [Box<dyn RedundancySolver>; 2] {
+        [
+            Box::new(ClarabelQp::new(settings)),
+            Box::new(ActiveSetQp::new(settings)),
+        ]
+    };
     let mut v = DVector::zeros(4);
-    let report = ClarabelQp::new(settings).solve(&p, &mut v).unwrap();
-    assert!(
-        report.levels[0].met && report.levels[0].slack_norm == 0.0,
-        "{report:?}"
-    );
-    assert!(!report.levels[1].met, "{report:?}");
-    assert!(v.iter().all(|&x| x <= 0.6));
+    for mut solver in solvers() {
+        let report = solver.solve(&p, &mut v).unwrap();
+        assert!(
+            report.levels[0].met && report.levels[0].slack_norm == 0.0,
+            "{}: {report:?}",
+            solver.name()
+        );
+        assert!(!report.levels[1].met, "{report:?}");
+        assert!(v.iter().all(|&x| x <= 0.6));
+    }
     // Level 1 needs v0 + v1 = 1: impossible below 0.4 each, a failure when hard.
     p.upper.fill(0.4);
-    let error = ClarabelQp::new(settings).solve(&p, &mut v).unwrap_err();
-    assert!(error.is_solver_failure(), "{error}");
+    for mut solver in solvers() {
+        let error = solver.solve(&p, &mut v).unwrap_err();
+        assert!(error.is_solver_failure(), "{}: {error}", solver.name());
+    }
 }

@@ -111,3 +111,40 @@ fn active_set_qp_with_active_bounds_allocates_nothing() {
         "allocations per solve: {counts:?}"
     );
 }
+
+#[test]
+fn active_set_hierarchy_with_active_bounds_allocates_nothing() {
+    // Two levels and task weights: the active set's own hierarchy (one engine per level), with
+    // bounds and a row active. Its first solve sizes every level's buffers, and the polish sizes
+    // its own on its first polish: one pass first, then every solve is counted.
+    let mut problems: Vec<VelocityProblem> = (0..50).map(problem).collect();
+    for p in &mut problems {
+        p.lower.fill(-0.05);
+        p.upper.fill(0.05);
+        p.set_constraint_rows(1);
+        p.constraint_matrix.fill(1.0);
+        p.constraint_bound[0] = 0.1;
+    }
+    let mut solver = ActiveSetQp::default();
+    let mut v = DVector::zeros(8);
+    let first = solver.solve(&problems[0], &mut v).unwrap();
+    assert!(!first.closed_form && first.bound_violations == 0);
+    assert_eq!(first.levels.len(), 2);
+    for p in &problems {
+        solver.solve(p, &mut v).unwrap();
+    }
+    let counts: Vec<u64> = problems
+        .iter()
+        .map(|p| {
+            allocation_counter::measure(|| {
+                assert!(!solver.solve(p, &mut v).unwrap().closed_form);
+            })
+            .count_total
+        })
+        .collect();
+    assert_eq!(solver.clarabel_levels(), 0);
+    assert!(
+        counts.iter().all(|&c| c == 0),
+        "allocations per solve: {counts:?}"
+    );
+}
