@@ -64,7 +64,9 @@ const POLISH_SLACK: f64 = 1e-3;
 /// certify (numerical failure, iteration limit) is solved by Clarabel instead, and the levels
 /// below it go on with the active set ([`clarabel_levels`](Self::clarabel_levels) counts them;
 /// none in 20,000 random hierarchies); a certified infeasible level 1 is
-/// [`QpFailure::PrimalInfeasible`]. The per-level reports are those of Clarabel's hierarchy.
+/// [`QpFailure::PrimalInfeasible`]. The per-level reports are those of Clarabel's hierarchy;
+/// `iterations` counts the adds and drops of every level (and Clarabel's iterations for a
+/// level it solved).
 /// Each level's iterations are limited as above, so a solve's worst case is fixed by the shape
 /// and the number of levels.
 ///
