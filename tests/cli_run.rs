@@ -402,3 +402,68 @@ fn every_shipped_scenario_runs_with_both_solvers() {
     }
     assert!(count >= 6, "found {count} scenarios");
 }
+
+#[test]
+fn a_base_with_wheels_reports_wheel_speeds_and_the_qp_holds_their_limit() {
+    // The mobile UR5's wheels: radius 0.1 m, track 0.5 m, at most 10 rad/s (its manifest).
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = format!("{ROOT}/robots/mobile-ur5/limits.toml");
+    let mut violations = Vec::new();
+    for solver in ["pseudo-inverse", "qp"] {
+        let out = dir.path().join(solver);
+        nullspace(&[
+            "run",
+            &scenario,
+            "--solver",
+            solver,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let summary: Value =
+            serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let wheels = &summary["wheel_speed"];
+        assert_eq!(wheels["limit"], 10.0, "{solver}: {wheels}");
+        let (max, broken) = (
+            wheels["max"].as_f64().unwrap(),
+            wheels["violations"].as_u64().unwrap(),
+        );
+        violations.push((max, broken));
+
+        let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let (u, w, left, right) = (
+            column("v.u"),
+            column("v.w"),
+            column("wheel.left"),
+            column("wheel.right"),
+        );
+        let mut largest: f64 = 0.0;
+        for line in lines {
+            let x: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+            assert!(
+                (x[left] - (x[u] - 0.25 * x[w]) / 0.1).abs() < 1e-9,
+                "{solver}: {line}"
+            );
+            assert!(
+                (x[right] - (x[u] + 0.25 * x[w]) / 0.1).abs() < 1e-9,
+                "{solver}: {line}"
+            );
+            largest = largest.max(x[left].abs()).max(x[right].abs());
+        }
+        assert!(
+            (largest - max).abs() < 1e-9,
+            "{solver}: csv {largest} summary {max}"
+        );
+    }
+    // The closed form only reports the wheels' rows; the QP holds them.
+    assert!(
+        violations[0].1 > 0 && violations[0].0 > 10.1,
+        "{violations:?}"
+    );
+    assert!(
+        violations[1].1 == 0 && violations[1].0 <= 10.0 + 1e-9,
+        "{violations:?}"
+    );
+}

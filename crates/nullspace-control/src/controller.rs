@@ -5,7 +5,9 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 use nullspace_objectives::tasks::{Frame, FrameTask};
-use nullspace_objectives::{AccelerationLimit, Limit, Objective, PositionLimit, VelocityLimit};
+use nullspace_objectives::{
+    AccelerationLimit, Limit, Objective, PositionLimit, VelocityLimit, WheelSpeedLimit,
+};
 #[cfg(feature = "collision")]
 use nullspace_objectives::{CollisionData, CollisionModel};
 use nullspace_solvers::{
@@ -116,7 +118,8 @@ impl TrackingController {
 
     /// A controller for a stack of tasks with strict priorities (each [`StackEntry`] has its
     /// level, 1 the highest, and its weight within the level), on `model` with period `period`
-    /// and `solver`, with the model's velocity limits and its position limits over one period.
+    /// and `solver`, with the model's velocity limits, its position limits over one period, and
+    /// its wheel speed limits when it declares wheels with a `max_speed`.
     /// Level 1 is solved first; each lower level in the null space of the levels above; the
     /// objectives in the null space of them all.
     pub fn with_tasks(
@@ -155,6 +158,9 @@ impl TrackingController {
         };
         controller.add_limit(Box::new(VelocityLimit))?;
         controller.add_limit(Box::new(PositionLimit::default()))?;
+        if let Some(wheels) = WheelSpeedLimit::of_model(controller.model.as_ref()) {
+            controller.add_limit(Box::new(wheels))?;
+        }
         Ok(controller)
     }
 

@@ -35,6 +35,7 @@ mod model;
 mod robot;
 #[cfg(feature = "urdf")]
 mod urdf;
+mod wheels;
 
 pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
@@ -49,6 +50,7 @@ pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
 #[cfg(feature = "urdf")]
 pub use urdf::{MAX_XML_DEPTH, UrdfDocument};
+pub use wheels::{DifferentialDrive, WheelsSpec};
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
 /// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given

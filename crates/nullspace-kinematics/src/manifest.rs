@@ -11,6 +11,7 @@
 //! link = "base_link"
 //! max_linear_velocity = 0.6   # m/s (u, or vx and vy each)
 //! max_angular_velocity = 1.5  # rad/s
+//! # wheels = { radius = 0.1, track_width = 0.5, max_speed = 12.0 }  # optional (unicycle)
 //!
 //! [joint_limits.q2]           # optional overrides of the URDF limits
 //! lower = -0.35
@@ -23,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::{BaseKind, KinematicsError};
+use crate::{BaseKind, KinematicsError, WheelsSpec};
 
 /// The parsed `robot.toml`.
 #[derive(Debug, Clone, Deserialize)]
@@ -101,6 +102,9 @@ pub struct BaseSpec {
     pub max_linear_velocity: Option<f64>,
     /// Largest turn rate in rad/s.
     pub max_angular_velocity: Option<f64>,
+    /// The wheels of a differential-drive (`unicycle`) base: wheel speeds beside `(u, w)` in
+    /// the output, and wheel speed limits.
+    pub wheels: Option<WheelsSpec>,
 }
 
 impl Default for BaseSpec {
@@ -110,6 +114,7 @@ impl Default for BaseSpec {
             link: None,
             max_linear_velocity: None,
             max_angular_velocity: None,
+            wheels: None,
         }
     }
 }

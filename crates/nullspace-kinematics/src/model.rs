@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 pub use crate::data::{Configuration, KinematicsData, Limits};
-use crate::{BaseKind, CollisionShape, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
 
 /// A robot's kinematics: coordinates `q`, inputs `v`, forward kinematics and the Jacobian.
 ///
@@ -37,6 +37,12 @@ pub trait KinematicModel: Send + Sync {
     ///
     /// Fails only on a wrong length or a non-finite entry of `q` (or buffers of another model).
     fn compute(&self, q: &[f64], data: &mut KinematicsData) -> Result<(), KinematicsError>;
+
+    /// The wheels of a differential-drive base, when the robot declares them (the manifest's
+    /// `[base.wheels]`); `None` by default.
+    fn differential_drive(&self) -> Option<&DifferentialDrive> {
+        None
+    }
 
     /// Collision shapes on the model's links ([`CollisionShape::link`] indexes the links of
     /// [`KinematicModel::link_pose`]); none by default.

@@ -37,7 +37,7 @@ pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, 
 pub use context::StepContext;
 pub use limits::{
     AccelerationLimit, AccelerationLimitConfig, Limit, LimitSpecs, PositionLimit,
-    PositionLimitConfig, VelocityLimit,
+    PositionLimitConfig, VelocityLimit, WheelSpeedLimit, WheelSpeedLimitConfig,
 };
 #[cfg(feature = "collision")]
 pub use limits::{CollisionDamper, CollisionDamperConfig};

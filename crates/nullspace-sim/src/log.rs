@@ -3,7 +3,7 @@
 use std::io::{self, Write};
 
 use nalgebra::{DVector, Isometry3, Vector6};
-use nullspace_kinematics::KinematicModel;
+use nullspace_kinematics::{DifferentialDrive, KinematicModel};
 
 use crate::Faults;
 use nullspace_control::TaskKind;
@@ -68,6 +68,9 @@ pub struct SimulationLog {
     pub solve_us: Vec<f64>,
     /// Whether the closed form answered.
     pub closed_form: Vec<bool>,
+    /// The wheels of a differential-drive base: `wheel.left` and `wheel.right` (rad/s) come
+    /// from `u` and `w` (the first two inputs).
+    pub wheels: Option<DifferentialDrive>,
     /// Damping applied by the solver (0 away from singularities).
     pub damping: Vec<f64>,
     /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
@@ -144,6 +147,7 @@ impl SimulationLog {
             clearance: Vec::new(),
             solve_us: Vec::with_capacity(rows),
             closed_form: Vec::with_capacity(rows),
+            wheels: model.differential_drive().copied(),
             damping: Vec::with_capacity(rows),
             solver_bound_violations: Vec::with_capacity(rows),
             solver_row_violations: Vec::with_capacity(rows),
@@ -307,6 +311,12 @@ impl SimulationLog {
         (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
     }
 
+    /// Wheel speeds `(left, right)` (rad/s) of the command at row `k`.
+    pub fn wheel_speeds(&self, drive: &DifferentialDrive, k: usize) -> (f64, f64) {
+        let v = self.v_row(k);
+        drive.wheel_speeds(v[0], v[1])
+    }
+
     /// Norm of the orientation error (radians) at row `k`.
     pub fn orientation_error(&self, k: usize) -> f64 {
         let e = &self.error[k];
@@ -317,7 +327,8 @@ impl SimulationLog {
     /// for pose tasks), `manipulability`, `clearance` (with obstacles), `solve_us`, `slack`,
     /// `closed_form` and `fallback` (0/1), then the kept [`ExtraColumns`] (`applied.*`,
     /// `dropped`, `qm.*`, `hm.*`, `t_plant`) and a stack's `e.<task>.<axis>` at the end, so
-    /// that the standard columns keep their places; values in Rust's shortest round-trip form (with an exponent outside
+    /// that the standard columns keep their places, and last `wheel.left wheel.right` (rad/s)
+    /// for a base with wheels; values in Rust's shortest round-trip form (with an exponent outside
     /// 1e-7..1e16, so that an extreme value is a short field, not hundreds of digits).
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
@@ -354,6 +365,9 @@ impl SimulationLog {
         }
         for task in &self.tasks {
             header.extend(task.axes.iter().map(|a| format!("e.{}.{a}", task.name)));
+        }
+        if self.wheels.is_some() {
+            header.extend(["wheel.left", "wheel.right"].map(String::from));
         }
         let width: usize = self.tasks.iter().map(|t| t.axes.len()).sum();
         writeln!(out, "{}", header.join(","))?;
@@ -402,6 +416,11 @@ impl SimulationLog {
                 self.task_errors[k * width..(k + 1) * width]
                     .iter()
                     .for_each(|&x| put(x));
+            }
+            if let Some(drive) = &self.wheels {
+                let (left, right) = self.wheel_speeds(drive, k);
+                put(left);
+                put(right);
             }
             writeln!(out, "{line}")?;
         }

@@ -125,6 +125,42 @@ pub struct Metrics {
     /// Each task of a stack by name (absent for the one tool task of `[task]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tasks: Option<BTreeMap<String, TaskMetrics>>,
+    /// The wheel speeds of a differential-drive base (absent without `[base.wheels]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheel_speed: Option<WheelSpeedStats>,
+}
+
+/// The wheel speeds a run commanded.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct WheelSpeedStats {
+    /// Largest `|omega|` of either wheel (rad/s).
+    #[serde(serialize_with = "real")]
+    pub max: f64,
+    /// The wheels' `max_speed` (rad/s), null when the robot gives none.
+    #[serde(serialize_with = "real_or_null")]
+    pub limit: Option<f64>,
+    /// Steps on which a wheel went over `max_speed` by more than 1e-9 (relative).
+    pub violations: usize,
+}
+
+/// The wheel speed statistics of `log`, if its robot has wheels.
+fn wheel_speed_stats(log: &SimulationLog) -> Option<WheelSpeedStats> {
+    let drive = log.wheels.as_ref()?;
+    let speeds: Vec<f64> = (0..log.rows())
+        .map(|k| {
+            let (left, right) = log.wheel_speeds(drive, k);
+            left.abs().max(right.abs())
+        })
+        .collect();
+    let limit = drive.max_speed();
+    Some(WheelSpeedStats {
+        max: speeds.iter().copied().fold(0.0, f64::max),
+        limit,
+        violations: limit.map_or(0, |m| {
+            speeds.iter().filter(|&&s| s > m * (1.0 + 1e-9)).count()
+        }),
+    })
 }
 
 /// How one task of a stack fared over a run.
@@ -211,6 +247,7 @@ impl Metrics {
                 .faults
                 .as_ref()
                 .map(|settings| fault_stats(log, settings)),
+            wheel_speed: wheel_speed_stats(log),
             tasks: (!log.tasks.is_empty()).then(|| {
                 log.tasks
                     .iter()

@@ -125,6 +125,17 @@ pub fn check_text(robot: &Robot) -> String {
         robot.base_kind(),
         chain.base_link
     );
+    if let Some(drive) = robot.differential_drive() {
+        let limit = drive.max_speed().map_or("no speed limit".to_string(), |m| {
+            format!("at most {m} rad/s")
+        });
+        let _ = writeln!(
+            out,
+            "wheels radius {} m, track width {} m, {limit}",
+            drive.radius(),
+            drive.track_width()
+        );
+    }
     let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
     if robot.tip_links().len() > 1 {
         let tips: Vec<String> = robot.tip_links().iter().map(|t| format!("`{t}`")).collect();

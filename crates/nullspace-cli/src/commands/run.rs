@@ -245,6 +245,15 @@ pub fn human_summary(s: &Summary) -> String {
             m.row_violation_steps
         );
     }
+    if let Some(wheels) = &m.wheel_speed {
+        let limit = wheels
+            .limit
+            .map_or(String::new(), |l| format!(" (limit {l} rad/s)"));
+        out += &format!(
+            "  wheel speeds     max {:.3} rad/s{limit}, {} steps over\n",
+            wheels.max, wheels.violations
+        );
+    }
     out += &format!(
         "  manipulability   min {:.5}   mean {:.5}\n",
         m.manipulability.min, m.manipulability.mean

@@ -7,7 +7,9 @@ use nalgebra::{Isometry3, Vector3};
 use super::Robot;
 use crate::manifest::{CollisionSpec, RobotManifest};
 use crate::urdf::UrdfDocument;
-use crate::{BaseKind, Chain, CollisionShape, KinematicsError, Primitive, ShapeSource};
+use crate::{
+    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, Primitive, ShapeSource,
+};
 
 impl Robot {
     /// The chain from `base_link` to `tip_link` of a URDF, on a base of the given kind.
@@ -114,6 +116,18 @@ impl Robot {
             manifest.base.max_linear_velocity.unwrap_or(f64::INFINITY),
             manifest.base.max_angular_velocity.unwrap_or(f64::INFINITY),
         );
+        if let Some(wheels) = &manifest.base.wheels {
+            let context = format!("{}: [base.wheels]", path.display());
+            let drive = DifferentialDrive::from_spec(&context, wheels)?;
+            robot
+                .set_differential_drive(drive)
+                .map_err(|_| KinematicsError::InvalidValue {
+                    context,
+                    field: "base.wheels".into(),
+                    value: wheels.radius,
+                    expected: "wheels only on a `kind = \"unicycle\"` (differential-drive) base",
+                })?;
+        }
         robot.apply_collision_spec(path, &manifest.collision)?;
         for (joint, limits) in &manifest.joint_limits {
             let context = format!("{}: joint_limits", path.display());

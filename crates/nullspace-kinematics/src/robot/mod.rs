@@ -3,7 +3,7 @@
 use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
 use crate::model::{KinematicModel, KinematicsData, Limits};
-use crate::{BaseKind, Chain, CollisionShape, KinematicsError, ShapeSource};
+use crate::{BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, ShapeSource};
 
 #[cfg(feature = "urdf")]
 mod load;
@@ -47,6 +47,8 @@ pub struct Robot {
     inputs: Vec<String>,
     limits: Limits,
     collision: Vec<CollisionShape>,
+    /// The wheels of a differential-drive base.
+    drive: Option<DifferentialDrive>,
     /// The names of `chain.links`, for frames by name.
     link_names: Vec<String>,
     /// The tip links, the tool first.
@@ -99,6 +101,7 @@ impl Robot {
             inputs,
             limits,
             collision: Vec::new(),
+            drive: None,
         }
     }
 
@@ -171,6 +174,24 @@ impl Robot {
                 self.limits.velocity[2] = max_angular;
             }
         }
+    }
+
+    /// Gives a differential-drive (`Unicycle`) base its wheels; refused on other bases, which
+    /// are not driven by two wheels on one axle.
+    pub fn set_differential_drive(
+        &mut self,
+        drive: DifferentialDrive,
+    ) -> Result<(), KinematicsError> {
+        if self.base != BaseKind::Unicycle {
+            return Err(KinematicsError::InvalidValue {
+                context: format!("robot `{}`", self.name),
+                field: "base.wheels".into(),
+                value: drive.radius(),
+                expected: "wheels only on a `unicycle` (differential-drive) base",
+            });
+        }
+        self.drive = Some(drive);
+        Ok(())
     }
 
     /// Replaces some limits of the moving joint `joint`; `None` keeps the current value.

@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 use super::Robot;
 use crate::model::{KinematicModel, KinematicsData, Limits, check_len, check_state};
-use crate::{BaseKind, CollisionShape, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
 
 impl KinematicModel for Robot {
     fn name(&self) -> &str {
@@ -33,6 +33,10 @@ impl KinematicModel for Robot {
 
     fn collision_shapes(&self) -> &[CollisionShape] {
         &self.collision
+    }
+
+    fn differential_drive(&self) -> Option<&DifferentialDrive> {
+        self.drive.as_ref()
     }
 
     fn link_names(&self) -> &[String] {

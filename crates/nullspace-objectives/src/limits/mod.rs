@@ -6,12 +6,14 @@ mod acceleration;
 mod collision_damper;
 mod position;
 mod velocity;
+mod wheel_speed;
 
 pub use acceleration::{AccelerationLimit, AccelerationLimitConfig};
 #[cfg(feature = "collision")]
 pub use collision_damper::{CollisionDamper, CollisionDamperConfig};
 pub use position::{PositionLimit, PositionLimitConfig};
 pub use velocity::VelocityLimit;
+pub use wheel_speed::{WheelSpeedLimit, WheelSpeedLimitConfig};
 
 use nalgebra::{DMatrix, DVector};
 
@@ -21,6 +23,7 @@ use nalgebra::{DMatrix, DVector};
 crate::config::limit_registry! {
     "position" => position: PositionLimitConfig,
     "acceleration" => acceleration: AccelerationLimitConfig,
+    "wheel-speed" => wheel_speed: WheelSpeedLimitConfig,
     #[cfg(feature = "collision")]
     "collision-damper" => collision_damper: CollisionDamperConfig,
 }
