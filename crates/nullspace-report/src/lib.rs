@@ -7,9 +7,11 @@
 
 #![warn(missing_docs)]
 
+mod arm;
 mod figures;
 mod html;
 pub mod plot;
+mod shapes;
 mod tasks;
 
 use std::sync::Once;
@@ -19,11 +21,12 @@ use nullspace_objectives::Obstacle;
 use nullspace_sim::SimulationLog;
 use plotters::prelude::*;
 
+pub use arm::ArmLayout;
 pub use html::html;
 
-/// Pixel width of every figure; a panel is 420 pixels high.
+/// Pixel width of every figure; a plot or a 3D view is 420 pixels high, a grid of small plots
+/// (the joint figures) 230 pixels per row plus its title and legend.
 pub const WIDTH: u32 = 960;
-const PANEL_HEIGHT: u32 = 420;
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -64,6 +67,10 @@ pub struct ReportInput<'a> {
     pub title: String,
     /// The robot (for the stroboscopic views and the limits).
     pub model: &'a dyn KinematicModel,
+    /// Joint kinds (units of the joint figures) and the arm's tree (links of the stroboscopic
+    /// views): [`ArmLayout::of`] a [`Robot`](nullspace_kinematics::Robot); the default for
+    /// a serial chain of revolute joints.
+    pub arm: ArmLayout,
     /// Radius of the platform footprint, drawn in the top view.
     pub footprint_radius: Option<f64>,
     /// Obstacles.
@@ -118,8 +125,8 @@ pub fn render(input: &ReportInput<'_>) -> Result<Vec<Figure>, ReportError> {
         .collect()
 }
 
-/// Draws one figure of `panels` (stacked, each 420 pixels high) as SVG and PNG, for figures
-/// outside a run's report (parameter studies).
+/// Draws one figure of `panels` (stacked, each as high as [`plot::Panel::height`] says) as SVG
+/// and PNG, for figures outside a run's report (parameter studies).
 pub fn render_panels(
     name: impl Into<String>,
     title: String,
@@ -127,7 +134,7 @@ pub fn render_panels(
 ) -> Result<Figure, ReportError> {
     let name: String = name.into();
     register_font();
-    let height = PANEL_HEIGHT * panels.len().max(1) as u32;
+    let height = plot::figure_height(panels, WIDTH);
     let fail = |e: String| ReportError::Draw {
         figure: name.clone(),
         message: e,

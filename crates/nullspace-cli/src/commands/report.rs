@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use nullspace_kinematics::{KinematicModel, Primitive};
-use nullspace_report::{ReportInput, RunView};
+use nullspace_report::{ArmLayout, ReportInput, RunView};
 
 use crate::CliError;
 use crate::commands::compare::table_cells;
@@ -29,6 +29,7 @@ pub fn files(
     let input = ReportInput {
         title: title.to_string(),
         model: robot as &dyn KinematicModel,
+        arm: ArmLayout::of(robot),
         footprint_radius,
         obstacles: &first.obstacles,
         runs: runs
