@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use nullspace_report::plot::{Panel, Plot2d, Series};
+use nullspace_report::plot::{Legend, Panel, Plot2d, Series};
 
 use super::{Axis, Point, folder};
 use crate::CliError;
@@ -244,6 +244,8 @@ pub fn figure(
         series,
         markers: true,
         dashed_legend: true,
+        // Under the plot: a corner box covered the largest points.
+        legend: Legend::Below,
         ..Plot2d::default()
     };
     Ok(nullspace_report::render_panels(
