@@ -45,9 +45,19 @@ struct Channel {
     /// Lower and upper limit (infinite: none).
     lower: f64,
     upper: f64,
-    /// Index into a log row of `q` (positions) or `v` (commands).
-    index: usize,
-    position: bool,
+    /// Where its samples come from.
+    source: Source,
+}
+
+/// The log values a channel plots.
+#[derive(Clone, Copy)]
+enum Source {
+    /// `q_i`.
+    Position(usize),
+    /// `v_i`.
+    Command(usize),
+    /// The left (false) or right (true) wheel speed of a differential drive.
+    Wheel(bool),
 }
 
 /// Limits farther than this from zero are not limits worth drawing (URDF placeholders).
@@ -129,12 +139,13 @@ fn limit_note(lower: f64, upper: f64, shown: [bool; 2], beyond: usize) -> String
 /// The plot of `channel` over every run.
 fn cell(input: &ReportInput<'_>, channel: &Channel, quantity: &str) -> Plot2d {
     let runs = input.runs.len();
-    let value = |log: &SimulationLog, k: usize| {
-        if channel.position {
-            log.q_row(k)[channel.index]
-        } else {
-            log.v_row(k)[channel.index]
-        }
+    let value = |log: &SimulationLog, k: usize| match channel.source {
+        Source::Position(i) => log.q_row(k)[i],
+        Source::Command(i) => log.v_row(k)[i],
+        Source::Wheel(right) => log.wheels.as_ref().map_or(f64::NAN, |drive| {
+            let (l, r) = log.wheel_speeds(drive, k);
+            if right { r } else { l }
+        }),
     };
     let mut plot = Plot2d {
         title: format!("{} [{}]", channel.name, channel.unit),
@@ -216,14 +227,26 @@ pub(super) fn joint_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
         unit,
         lower: -limits.velocity[i],
         upper: limits.velocity[i],
-        index: i,
-        position: false,
+        source: Source::Command(i),
     };
     let mut figures = Vec::new();
     if nvb > 0 {
-        let channels: Vec<Channel> = (0..nvb)
+        let mut channels: Vec<Channel> = (0..nvb)
             .map(|i| rate(i, base_input_unit(base, i)))
             .collect();
+        // What a differential drive's motor controllers take, beside (u, w).
+        if let Some(drive) = model.differential_drive() {
+            let max = drive.max_speed().unwrap_or(f64::INFINITY);
+            for (name, right) in [("wheel.left", false), ("wheel.right", true)] {
+                channels.push(Channel {
+                    name: name.into(),
+                    unit: "rad/s",
+                    lower: -max,
+                    upper: max,
+                    source: Source::Wheel(right),
+                });
+            }
+        }
         figures.push(FigureSpec {
             name: "platform_commands".into(),
             task: None,
@@ -257,8 +280,7 @@ pub(super) fn joint_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             unit: unit(input.arm.kind(i - nqb), Quantity::Position),
             lower: limits.position_lower[i],
             upper: limits.position_upper[i],
-            index: i,
-            position: true,
+            source: Source::Position(i),
         })
         .collect();
     figures.push(FigureSpec {
