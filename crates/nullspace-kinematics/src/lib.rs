@@ -37,6 +37,7 @@ mod robot;
 #[cfg(feature = "urdf")]
 mod urdf;
 mod warning;
+mod wheels;
 
 pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
@@ -52,6 +53,7 @@ pub use robot::Robot;
 #[cfg(feature = "urdf")]
 pub use urdf::{CollisionGeometry, MAX_XML_DEPTH, MeshOptions, UrdfDocument};
 pub use warning::LoadWarning;
+pub use wheels::{DifferentialDrive, WheelsSpec};
 
 /// Loads a robot from a `robot.toml` manifest or a bare `.urdf` (fixed base, chain from
 /// `base_link` or the root to `tip_link`, which a bare URDF requires). For a manifest, given

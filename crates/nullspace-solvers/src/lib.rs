@@ -9,7 +9,7 @@
 //! Strict task priorities: [`VelocityProblem::set_levels`] splits the task rows into levels
 //! (level 1 highest) and [`VelocityProblem::task_weights`] weights rows within a level. The
 //! closed form then resolves the levels by recursive null-space projection, the QP as a
-//! lexicographic hierarchy of one Clarabel problem per level; [`SolveReport::levels`] holds a
+//! lexicographic hierarchy of one QP per level (Clarabel's, or the dense active set's); [`SolveReport::levels`] holds a
 //! [`LevelReport`] per level (residual, met, projected singular value, slack).
 //!
 //! Without the `qp` feature the crate depends on nalgebra and thiserror only: the closed form,
@@ -21,6 +21,8 @@
 #[cfg(feature = "qp")]
 mod active_set;
 #[cfg(feature = "qp")]
+mod active_set_levels;
+#[cfg(feature = "qp")]
 mod clarabel_glue;
 pub mod dense;
 #[cfg(feature = "qp")]
@@ -28,6 +30,8 @@ mod dual_active_set;
 mod error;
 mod fixed_closed_form;
 mod hierarchy;
+#[cfg(feature = "qp")]
+mod lexicographic;
 #[cfg(feature = "qp")]
 mod polish;
 mod problem;
