@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 use nullspace_control::ControlError;
 use nullspace_kinematics::{KinematicModel, Robot};
-use nullspace_sim::{PlantKind, SimError, Simulation, step_count};
+use nullspace_sim::{PlantKind, SimError, Simulation, TargetFrame, step_count};
 use nullspace_solvers::{ClarabelQp, PseudoInverse, RedundancySolver, SolverError};
 
 mod error;
@@ -219,6 +219,9 @@ impl Scenario {
             spec.max_steps,
         )
         .map_err(|source| ScenarioError::simulation(path, source))?;
+        simulation
+            .set_target_frames(self.target_frames()?)
+            .map_err(|source| ScenarioError::simulation(path, source))?;
         if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
             simulation.monitor_clearance(scene);
         }
@@ -229,6 +232,59 @@ impl Scenario {
                 .map_err(|e| faults::field_error(path, e))?;
         }
         Ok(simulation)
+    }
+
+    /// The frame of each task's trajectory, in the order of the tasks. A base task cannot
+    /// follow a target in the base frame (it would chase itself), and a task without a
+    /// trajectory has no frame to set.
+    fn target_frames(&self) -> Result<Vec<TargetFrame>, ScenarioError> {
+        if let Some(task) = &self.spec.task {
+            if task.frame_of_reference == TargetFrame::Base {
+                return Err(ScenarioError::field(
+                    &self.path,
+                    "task.frame_of_reference",
+                    "`base` needs the task as one entry of [[tasks]], where it is tracked in \
+                     the base link; [task] follows a path in the world or odometry frame",
+                ));
+            }
+            return Ok(vec![task.frame_of_reference]);
+        }
+        self.spec
+            .tasks
+            .iter()
+            .enumerate()
+            .map(|(i, task)| {
+                let frame = task.frame_of_reference;
+                let kind = task.task.config_kind();
+                let problem = if frame == TargetFrame::World {
+                    None
+                } else if task.trajectory.is_none() {
+                    Some(format!("a `{kind}` task has no trajectory to place"))
+                } else if kind == "relative_pose" {
+                    Some(format!(
+                        "a `{kind}` task's target is already in its `relative_to` frame; \
+                         leave `frame_of_reference` at `world`"
+                    ))
+                } else if frame == TargetFrame::Base
+                    && !matches!(kind, "position" | "orientation" | "pose")
+                {
+                    Some(format!(
+                        "a `{kind}` task cannot follow a target in the base frame (only \
+                         `position`, `orientation` and `pose` can); use `world` or `odometry`"
+                    ))
+                } else {
+                    None
+                };
+                match problem {
+                    Some(message) => Err(ScenarioError::field(
+                        &self.path,
+                        format!("tasks[{i}].frame_of_reference"),
+                        message,
+                    )),
+                    None => Ok(frame),
+                }
+            })
+            .collect()
     }
 
     fn solver(&self) -> Result<Box<dyn RedundancySolver>, ScenarioError> {

@@ -96,6 +96,9 @@ pub struct TaskSpec {
     pub gains: Vec<f64>,
     /// The desired trajectory.
     pub trajectory: TrajectorySpec,
+    /// The frame the trajectory is written in: `world` (default), `odometry` or `base`.
+    #[serde(default)]
+    pub frame_of_reference: nullspace_sim::TargetFrame,
 }
 
 /// One `[[tasks]]` entry: its name, priority, weight and trajectory, and its kind with the
@@ -112,6 +115,9 @@ pub struct StackTaskSpec {
     pub weight: TaskWeight,
     /// Its desired trajectory, for kinds that follow one.
     pub trajectory: Option<TrajectorySpec>,
+    /// The frame the trajectory is written in: `world` (default), `odometry` or `base`.
+    #[serde(default)]
+    pub frame_of_reference: nullspace_sim::TargetFrame,
     /// `kind` and the kind's fields (`frame`, `relative_to`, `gains`, `axes`, `toward`,
     /// `targets`).
     #[serde(flatten)]

@@ -5,8 +5,9 @@ use std::sync::Arc;
 
 use nullspace_control::{ControlError, StackEntry, Task, TaskKind, TrackingController};
 use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::tasks::TaskSpec;
 use nullspace_objectives::{BuildContext, ObjectiveError};
-use nullspace_sim::Trajectory;
+use nullspace_sim::{TargetFrame, Trajectory};
 use nullspace_solvers::RedundancySolver;
 
 use super::values::{constant, finite};
@@ -82,9 +83,11 @@ impl Scenario {
         for (i, entry) in self.spec.tasks.iter().enumerate() {
             let field = format!("tasks[{i}]");
             let config = entry.task.config();
-            let task = config
-                .build(&entry.name, &build)
-                .map_err(|e| entry_error(path, &field, e))?;
+            let task = match entry.frame_of_reference {
+                TargetFrame::Base => self.build_in_base(&entry.task, &entry.name, &build),
+                _ => config.build(&entry.name, &build),
+            }
+            .map_err(|e| entry_error(path, &field, e))?;
             let weight_field = format!("{field}.weight");
             let (weight, row_weights) = match &entry.weight {
                 TaskWeight::One(w) => (finite(path, &weight_field, *w)?, Vec::new()),
@@ -141,6 +144,26 @@ impl Scenario {
             _ => ScenarioError::field(path, "period", e),
         })?;
         Ok((controller, trajectories))
+    }
+}
+
+impl Scenario {
+    /// A frame task whose target is written in the base frame: the task of its link in the
+    /// base link, so that the base's own motion does not move the target away from the law
+    /// (`Scenario::target_frames` has refused the other kinds).
+    fn build_in_base(
+        &self,
+        task: &TaskSpec,
+        name: &str,
+        build: &BuildContext<'_>,
+    ) -> Result<Box<dyn nullspace_objectives::tasks::Task>, ObjectiveError> {
+        let base = &self.robot.chain().base_link;
+        match task {
+            TaskSpec::Position(config) => config.build_in(name, build, base),
+            TaskSpec::Orientation(config) => config.build_in(name, build, base),
+            TaskSpec::Pose(config) => config.build_in(name, build, base),
+            other => other.config().build(name, build),
+        }
     }
 }
 

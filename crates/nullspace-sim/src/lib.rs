@@ -17,6 +17,7 @@ mod log;
 mod metrics;
 mod plant;
 mod simulation;
+mod target_frame;
 mod trajectory;
 mod units;
 
@@ -30,5 +31,6 @@ pub use metrics::{
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
+pub use target_frame::TargetFrame;
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
 pub use units::{task_axis_unit, task_error_unit};

@@ -6,6 +6,8 @@ use std::time::Instant;
 use nalgebra::{DMatrix, Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 use nullspace_kinematics::{Configuration, KinematicsData};
 use nullspace_objectives::tasks::TaskTarget;
+
+use crate::TargetFrame;
 use nullspace_objectives::{CollisionData, CollisionModel};
 use nullspace_solvers::Manipulability;
 
@@ -30,6 +32,8 @@ pub struct Simulation {
     controller: TrackingController,
     /// One per task, in the order given; `None` for a task whose targets are in its config.
     trajectories: Vec<Option<Box<dyn Trajectory>>>,
+    /// The frame each task's trajectory is written in, in the order given.
+    frames: Vec<TargetFrame>,
     plant: Plant,
     actuator: Actuator,
     steps: usize,
@@ -153,6 +157,7 @@ impl Simulation {
         let steps = step_count(duration, controller.period(), max_steps)?;
         let plant = Plant::new(plant, controller.model().as_ref(), q0, actuator)?;
         Ok(Simulation {
+            frames: vec![TargetFrame::World; trajectories.len()],
             controller,
             trajectories,
             plant,
@@ -162,6 +167,20 @@ impl Simulation {
             scene: None,
             faults: None,
         })
+    }
+
+    /// Sets the frame each task's trajectory is written in (one per task, in the order given;
+    /// all [`TargetFrame::World`] by default).
+    pub fn set_target_frames(&mut self, frames: Vec<TargetFrame>) -> Result<(), SimError> {
+        if frames.len() != self.trajectories.len() {
+            return Err(SimError::WrongLength {
+                what: "target frames (one per task)",
+                expected: self.trajectories.len(),
+                found: frames.len(),
+            });
+        }
+        self.frames = frames;
+        Ok(())
     }
 
     /// Injects `faults` into the run (validated against the robot and the period).
@@ -241,6 +260,7 @@ impl Simulation {
         let Simulation {
             mut controller,
             trajectories,
+            frames,
             mut plant,
             steps,
             mut manipulability,
@@ -283,6 +303,7 @@ impl Simulation {
             }
             Ok(())
         };
+        let base_start = TargetFrame::base_pose(model.as_ref(), plant.state());
         let (mut now, mut next) = (Vec::new(), Vec::new());
         sample(0.0, &mut next)?;
         let mut targets = Vec::with_capacity(trajectories.len());
@@ -290,13 +311,6 @@ impl Simulation {
             let t = k as f64 * period;
             std::mem::swap(&mut now, &mut next);
             sample((k + 1) as f64 * period, &mut next)?;
-            targets.clear();
-            targets.extend(
-                now.iter()
-                    .zip(&next)
-                    .map(|(&now, &next)| TaskTarget { now, next }),
-            );
-            let desired_now = now[primary];
             // The design plant's own output is its true h; the others are measured by FK.
             let plant_output = plant.measured_output().copied();
             let (seen_q, measured) = match faults.as_mut() {
@@ -309,6 +323,18 @@ impl Simulation {
                     (h.injector.measured_q(), measured)
                 }
             };
+            let base_now = TargetFrame::base_pose(model.as_ref(), seen_q);
+            targets.clear();
+            targets.extend(
+                now.iter()
+                    .zip(&next)
+                    .zip(&frames)
+                    .map(|((now, next), frame)| TaskTarget {
+                        now: frame.for_law(now, &base_start),
+                        next: frame.for_law(next, &base_start),
+                    }),
+            );
+            let desired_now = frames[primary].to_world(&now[primary], &base_start, &base_now);
             let started = Instant::now();
             let stepped = controller.step_tasks(seen_q, measured.as_ref(), &targets)?;
             let step_us = started.elapsed().as_secs_f64() * 1e6;
@@ -324,7 +350,11 @@ impl Simulation {
                         error[i] = e;
                     }
                 }
-                value_from_error(&desired_now, &error)
+                let seen = value_from_error(&targets[primary].now, &error);
+                match frames[primary] {
+                    TargetFrame::Base => base_now * seen,
+                    _ => seen,
+                }
             } else {
                 error
                     .rows_mut(0, rows)

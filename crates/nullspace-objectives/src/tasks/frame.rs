@@ -6,6 +6,7 @@ use nalgebra::{Isometry3, Matrix6xX, Translation3, Vector3, Vector6};
 use serde::Deserialize;
 
 use super::law::pose_law;
+use super::relative::RelativePoseTask;
 use super::{
     POSE_AXES, Task, TaskConfig, TaskRows, TaskTarget, gains, select_axes, spread_gains,
     write_pose_rows,
@@ -167,6 +168,43 @@ impl<K: FrameTaskKind> TaskConfig for FrameTaskConfig<K> {
 
     fn trajectory_axes(&self) -> &'static [&'static str] {
         K::TRAJECTORY
+    }
+}
+
+impl<K: FrameTaskKind> FrameTaskConfig<K> {
+    /// The task with its target written in the moving link `relative_to` (a scenario's
+    /// `frame_of_reference = "base"`, with the base link): the rows of this kind of the
+    /// [`RelativePoseTask`] of `frame` in `relative_to`, so that the law sees the target move
+    /// with that link and the link's own motion drops out of the task, instead of chasing a
+    /// target that the link's motion keeps moving. Reported as this kind.
+    pub fn build_in(
+        &self,
+        name: &str,
+        ctx: &BuildContext<'_>,
+        relative_to: &str,
+    ) -> Result<Box<dyn Task>, ObjectiveError> {
+        if self.offset != [0.0; 3] {
+            return Err(ObjectiveError::Config {
+                field: "offset".into(),
+                message: "is not supported for a target in the base frame; track the link's \
+                          origin, or a link placed at the point"
+                    .into(),
+            });
+        }
+        let a = Frame::resolve(ctx, self.frame.as_deref(), "frame")?;
+        let b = Frame::resolve(ctx, Some(relative_to), "frame_of_reference")?;
+        if a == b {
+            return Err(ObjectiveError::Config {
+                field: "frame_of_reference".into(),
+                message: format!(
+                    "is the task's own frame `{relative_to}`, which never moves in itself"
+                ),
+            });
+        }
+        let rows = select_axes(self.axes.as_deref(), K::ROWS)?;
+        let gains = gains(&self.gains, rows.len())?;
+        let task = RelativePoseTask::new(name, a, b, &rows, &gains, ctx.robot.nv());
+        Ok(Box::new(task.reported_as(K::KIND)))
     }
 }
 

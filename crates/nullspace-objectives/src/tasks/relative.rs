@@ -67,6 +67,7 @@ impl TaskConfig for RelativePoseConfig {
 /// applies unchanged in B's axes.
 pub struct RelativePoseTask {
     name: String,
+    kind: &'static str,
     a: Frame,
     b: Frame,
     rows: Vec<usize>,
@@ -81,6 +82,7 @@ impl RelativePoseTask {
     pub fn new(name: &str, a: Frame, b: Frame, rows: &[usize], gains: &[f64], nv: usize) -> Self {
         RelativePoseTask {
             name: name.into(),
+            kind: "relative_pose",
             a,
             b,
             rows: rows.to_vec(),
@@ -90,6 +92,14 @@ impl RelativePoseTask {
             relative: Matrix6xX::zeros(nv),
         }
     }
+
+    /// The same task under the kind a scenario gave it: a `position`, `orientation` or `pose`
+    /// task whose target is written in a moving frame (`frame_of_reference = "base"`) is
+    /// this task, and reports and logs as the kind its user wrote.
+    pub fn reported_as(mut self, kind: &'static str) -> Self {
+        self.kind = kind;
+        self
+    }
 }
 
 impl Task for RelativePoseTask {
@@ -98,7 +108,7 @@ impl Task for RelativePoseTask {
     }
 
     fn kind(&self) -> &'static str {
-        "relative_pose"
+        self.kind
     }
 
     fn rows(&self) -> usize {
