@@ -118,8 +118,9 @@ impl TrackingController {
 
     /// A controller for a stack of tasks with strict priorities (each [`StackEntry`] has its
     /// level, 1 the highest, and its weight within the level), on `model` with period `period`
-    /// and `solver`, with the model's velocity limits, its position limits over one period, and
-    /// its wheel speed limits when it declares wheels with a `max_speed`.
+    /// and `solver`, with the model's velocity limits, its position limits over one period, its
+    /// wheel speed limits when it declares wheels with a `max_speed`, and its acceleration
+    /// limits when it declares any ([`KinematicModel::acceleration_limits`]).
     /// Level 1 is solved first; each lower level in the null space of the levels above; the
     /// objectives in the null space of them all.
     pub fn with_tasks(
@@ -160,6 +161,11 @@ impl TrackingController {
         controller.add_limit(Box::new(PositionLimit::default()))?;
         if let Some(wheels) = WheelSpeedLimit::of_model(controller.model.as_ref()) {
             controller.add_limit(Box::new(wheels))?;
+        }
+        // After the velocity and position limits, which the acceleration band yields to.
+        if let Some(limits) = controller.model.acceleration_limits() {
+            let limit = AccelerationLimit::new(limits)?;
+            controller.add_limit(Box::new(limit))?;
         }
         Ok(controller)
     }

@@ -12,6 +12,8 @@
 //! link = "base_link"
 //! max_linear_velocity = 0.6   # m/s (u, or vx and vy each)
 //! max_angular_velocity = 1.5  # rad/s
+//! max_linear_acceleration = 1.0   # m/s^2, optional
+//! max_angular_acceleration = 3.0  # rad/s^2, optional
 //! # wheels = { radius = 0.1, track_width = 0.5, max_speed = 12.0 }  # optional (unicycle)
 //!
 //! [joint_limits.q2]           # optional overrides of the URDF limits
@@ -118,6 +120,10 @@ pub struct BaseSpec {
     pub max_linear_velocity: Option<f64>,
     /// Largest turn rate in rad/s.
     pub max_angular_velocity: Option<f64>,
+    /// Largest forward (and sideways) acceleration in m/s^2: `|u(k) - u(k-1)| <= a T0`.
+    pub max_linear_acceleration: Option<f64>,
+    /// Largest angular acceleration in rad/s^2.
+    pub max_angular_acceleration: Option<f64>,
     /// The wheels of a differential-drive (`unicycle`) base: wheel speeds beside `(u, w)` in
     /// the output, and wheel speed limits.
     pub wheels: Option<WheelsSpec>,
@@ -130,6 +136,8 @@ impl Default for BaseSpec {
             link: None,
             max_linear_velocity: None,
             max_angular_velocity: None,
+            max_linear_acceleration: None,
+            max_angular_acceleration: None,
             wheels: None,
         }
     }
@@ -270,6 +278,14 @@ impl RobotManifest {
             });
         }
         positive("base.max_angular_velocity", self.base.max_angular_velocity)?;
+        positive(
+            "base.max_linear_acceleration",
+            self.base.max_linear_acceleration,
+        )?;
+        positive(
+            "base.max_angular_acceleration",
+            self.base.max_angular_acceleration,
+        )?;
         for (joint, limits) in &self.joint_limits {
             positive(&format!("joint_limits.{joint}.velocity"), limits.velocity)?;
             for (field, value) in [("lower", limits.lower), ("upper", limits.upper)] {

@@ -44,6 +44,14 @@ pub trait KinematicModel: Send + Sync {
         None
     }
 
+    /// The largest rate of change of each input (m/s^2 or rad/s^2, `+inf` for none), when the
+    /// robot declares any (the manifest's `[base] max_linear_acceleration` and
+    /// `max_angular_acceleration`); `None` by default. A controller installs them as an
+    /// acceleration limit, `|v_i(k) - v_i(k-1)| <= a_i T0`.
+    fn acceleration_limits(&self) -> Option<&[f64]> {
+        None
+    }
+
     /// Collision shapes on the model's links ([`CollisionShape::link`] indexes the links of
     /// [`KinematicModel::link_pose`]); none by default.
     fn collision_shapes(&self) -> &[CollisionShape] {

@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+mod acceleration;
 mod error;
 mod expression;
 mod faults;
@@ -26,8 +27,8 @@ pub use expression::{MAX_EXPRESSION_LEN, TimeExpression, evaluate_constant};
 pub use faults::{FaultInjector, Faults};
 pub use log::{ExtraColumns, SimulationLog, StepRecord, TaskColumns};
 pub use metrics::{
-    Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation,
-    TaskMetrics, Timing, real, real_or_null,
+    AccelerationStats, Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics,
+    MinMean, Relaxation, TaskMetrics, Timing, real, real_or_null,
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};

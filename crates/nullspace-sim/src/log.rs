@@ -71,6 +71,8 @@ pub struct SimulationLog {
     /// The wheels of a differential-drive base: `wheel.left` and `wheel.right` (rad/s) come
     /// from `u` and `w` (the first two inputs).
     pub wheels: Option<DifferentialDrive>,
+    /// The robot's acceleration limit per input (`+inf` for none), when it declares any.
+    pub acceleration_limits: Option<Vec<f64>>,
     /// Damping applied by the solver (0 away from singularities).
     pub damping: Vec<f64>,
     /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
@@ -148,6 +150,7 @@ impl SimulationLog {
             solve_us: Vec::with_capacity(rows),
             closed_form: Vec::with_capacity(rows),
             wheels: model.differential_drive().copied(),
+            acceleration_limits: model.acceleration_limits().map(<[f64]>::to_vec),
             damping: Vec::with_capacity(rows),
             solver_bound_violations: Vec::with_capacity(rows),
             solver_row_violations: Vec::with_capacity(rows),

@@ -5,6 +5,8 @@ use std::collections::BTreeMap;
 use nullspace_kinematics::Limits;
 use serde::Serialize;
 
+pub use crate::acceleration::AccelerationStats;
+use crate::acceleration::acceleration_stats;
 use crate::{Faults, SimulationLog};
 use nullspace_control::TaskKind;
 
@@ -128,6 +130,10 @@ pub struct Metrics {
     /// The wheel speeds of a differential-drive base (absent without `[base.wheels]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wheel_speed: Option<WheelSpeedStats>,
+    /// The commanded accelerations of each input the robot limits, by input name (absent
+    /// when it declares no acceleration limits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<BTreeMap<String, AccelerationStats>>,
 }
 
 /// The wheel speeds a run commanded.
@@ -248,6 +254,7 @@ impl Metrics {
                 .as_ref()
                 .map(|settings| fault_stats(log, settings)),
             wheel_speed: wheel_speed_stats(log),
+            acceleration: acceleration_stats(log),
             tasks: (!log.tasks.is_empty()).then(|| {
                 log.tasks
                     .iter()

@@ -255,6 +255,19 @@ pub fn human_summary(s: &Summary) -> String {
             wheels.max, wheels.violations
         );
     }
+    if let Some(accelerations) = &m.acceleration {
+        let parts: Vec<String> = accelerations
+            .iter()
+            .map(|(input, a)| {
+                let unit = input_rate_unit(input);
+                format!(
+                    "{input} {:.3} {unit} (limit {}, {} over)",
+                    a.max, a.limit, a.violations
+                )
+            })
+            .collect();
+        out += &format!("  acceleration     max {}\n", parts.join(", "));
+    }
     out += &format!(
         "  manipulability   min {:.5}   mean {:.5}\n",
         m.manipulability.min, m.manipulability.mean
@@ -287,4 +300,14 @@ pub fn human_summary(s: &Summary) -> String {
             "  MOTION           the robot never moved: every coordinate kept its initial value\n";
     }
     out
+}
+
+/// The unit of an input's acceleration: the base's turn rate `w` in rad/s^2, its speeds
+/// `u`, `vx`, `vy` in m/s^2; a joint's rate is left unnamed (`/s^2` of its own unit).
+fn input_rate_unit(input: &str) -> &'static str {
+    match input {
+        "u" | "vx" | "vy" => "m/s^2",
+        "w" => "rad/s^2",
+        _ => "/s^2",
+    }
 }

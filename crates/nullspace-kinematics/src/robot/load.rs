@@ -143,6 +143,16 @@ impl Robot {
             manifest.base.max_linear_velocity.unwrap_or(f64::INFINITY),
             manifest.base.max_angular_velocity.unwrap_or(f64::INFINITY),
         );
+        robot.set_base_acceleration_limits(
+            manifest
+                .base
+                .max_linear_acceleration
+                .unwrap_or(f64::INFINITY),
+            manifest
+                .base
+                .max_angular_acceleration
+                .unwrap_or(f64::INFINITY),
+        );
         if let Some(wheels) = &manifest.base.wheels {
             let context = format!("{}: [base.wheels]", path.display());
             let drive = DifferentialDrive::from_spec(&context, wheels)?;

@@ -53,6 +53,8 @@ pub struct Robot {
     warnings: Vec<LoadWarning>,
     /// The wheels of a differential-drive base.
     drive: Option<DifferentialDrive>,
+    /// Acceleration limits per input, when any is declared.
+    acceleration: Option<Vec<f64>>,
     /// The names of `chain.links`, for frames by name.
     link_names: Vec<String>,
     /// The tip links, the tool first.
@@ -107,6 +109,7 @@ impl Robot {
             collision: Vec::new(),
             warnings: Vec::new(),
             drive: None,
+            acceleration: None,
         }
     }
 
@@ -179,6 +182,27 @@ impl Robot {
                 self.limits.velocity[2] = max_angular;
             }
         }
+    }
+
+    /// Sets the platform's acceleration limits (m/s^2 for `u`, or `vx` and `vy` each; rad/s^2
+    /// for the turn rate; `+inf` for none), read by
+    /// [`KinematicModel::acceleration_limits`](crate::KinematicModel::acceleration_limits).
+    /// Nothing is limited on a fixed base, or when both are infinite.
+    pub fn set_base_acceleration_limits(&mut self, max_linear: f64, max_angular: f64) {
+        let mut limits = vec![f64::INFINITY; self.limits.velocity.len()];
+        match self.base {
+            BaseKind::Fixed => {}
+            BaseKind::Unicycle => {
+                limits[0] = max_linear;
+                limits[1] = max_angular;
+            }
+            BaseKind::Omnidirectional => {
+                limits[0] = max_linear;
+                limits[1] = max_linear;
+                limits[2] = max_angular;
+            }
+        }
+        self.acceleration = limits.iter().any(|a| a.is_finite()).then_some(limits);
     }
 
     /// Gives a differential-drive (`Unicycle`) base its wheels; refused on other bases, which

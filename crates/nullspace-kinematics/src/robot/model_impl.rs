@@ -39,6 +39,10 @@ impl KinematicModel for Robot {
         self.drive.as_ref()
     }
 
+    fn acceleration_limits(&self) -> Option<&[f64]> {
+        self.acceleration.as_deref()
+    }
+
     fn link_names(&self) -> &[String] {
         &self.link_names
     }
