@@ -1,4 +1,5 @@
-//! `report.html`: one self-contained page with the scenario, the summary table and the figures.
+//! `report.html`: one self-contained page with the summary table, the 3D replay, the figures
+//! and the scenario.
 
 use base64::Engine;
 
@@ -13,11 +14,15 @@ fn escape(text: &str) -> String {
 
 /// The report page. Figures are inlined as base64 SVG images; a small script reports on load
 /// how many images decoded (`data-loaded` / `data-images` on `<body>`), for browser tests.
+/// The 3D replay (three.js, inlined) follows the summary table; `report.html#replay&t=12`
+/// opens it full-window at t = 12 s.
 pub fn html(input: &ReportInput<'_>, figures: &[Figure]) -> String {
     let mut page = String::new();
     page.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     page.push_str(&format!("<title>{}</title>\n", escape(&input.title)));
-    page.push_str("<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #eee}pre{background:#f6f6f6;padding:1em;overflow-x:auto;font-size:85%}</style>\n");
+    page.push_str("<style>body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child,th:first-child{text-align:left}figure{margin:1.5em 0}img{max-width:100%;border:1px solid #eee}pre{background:#f6f6f6;padding:1em;overflow-x:auto;font-size:85%}");
+    page.push_str(crate::replay::STYLE);
+    page.push_str("</style>\n");
     page.push_str("</head>\n<body data-images=\"0\" data-loaded=\"0\">\n");
     page.push_str(&format!("<h1>{}</h1>\n", escape(&input.title)));
     page.push_str("<p id=\"image-status\">figures loading…</p>\n<h2>Summary</h2>\n<table>\n<tr>");
@@ -32,7 +37,9 @@ pub fn html(input: &ReportInput<'_>, figures: &[Figure]) -> String {
         }
         page.push_str("</tr>\n");
     }
-    page.push_str("</table>\n<h2>Figures</h2>\n");
+    page.push_str("</table>\n");
+    page.push_str(&crate::replay::section(input));
+    page.push_str("<h2>Figures</h2>\n");
     let engine = base64::engine::general_purpose::STANDARD;
     let embed = |page: &mut String, figure: &Figure| {
         page.push_str(&format!(

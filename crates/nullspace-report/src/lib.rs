@@ -3,7 +3,8 @@
 //! Every figure is drawn twice from one description ([`plot::Panel`]): as SVG and as PNG. Text
 //! uses the DejaVu Sans font shipped in this crate (`fonts/`, Bitstream Vera licence), registered
 //! with plotters' `ab_glyph` renderer, so no system font library is needed. `report.html` inlines
-//! every figure (base64 SVG) and needs no network.
+//! every figure (base64 SVG) and an interactive 3D replay of the runs (three.js 0.159, MIT,
+//! vendored in `assets/`), and needs no network.
 
 #![warn(missing_docs)]
 
@@ -11,6 +12,7 @@ mod arm;
 mod figures;
 mod html;
 pub mod plot;
+mod replay;
 mod shapes;
 mod tasks;
 

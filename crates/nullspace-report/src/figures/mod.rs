@@ -22,7 +22,7 @@ pub struct FigureSpec {
 }
 
 /// Palette colour of the desired tool path (green): no run takes it.
-const DESIRED: usize = 2;
+pub(crate) const DESIRED: usize = 2;
 
 /// Palette colour of run `r` in the stroboscopic and joint figures: blue, orange, purple,
 /// brown, pink, cyan (never the desired path's green nor the red of samples beyond a limit).
