@@ -102,8 +102,8 @@
   axis([x1, y0, 0], 0xc03030);
   axis([x0, y1, 0], 0x30a030);
   axis([x0, y1, 0, x0, y1, z1], 0x3333cc);
-  const labelHeight = span * 0.045;
-  const label = (text, x, y, z, color) => {
+  // A label at a point, shifted on screen by `anchor` (in label sizes; [0.5, 0.5] centres it).
+  const label = (text, x, y, z, color, anchor) => {
     const canvas = document.createElement('canvas');
     const ctx = canvas.getContext('2d');
     const font = 'bold 40px sans-serif';
@@ -118,18 +118,20 @@
     texture.colorSpace = THREE.SRGBColorSpace;
     // A constant size on screen, whatever the zoom.
     const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: texture, depthWrite: false, sizeAttenuation: false }));
-    sprite.scale.set(0.022 * canvas.width / canvas.height, 0.022, 1);
+    sprite.scale.set(0.017 * canvas.width / canvas.height, 0.017, 1);
+    sprite.center.set(anchor[0], anchor[1]);
     sprite.position.set(x, y, z);
     scene.add(sprite);
   };
   const metres = (v) => String(Math.round(v * 100) / 100);
-  for (let x = x0 + step; x < x1 - 1e-9; x += step) label(metres(x), x, y0 - labelHeight, 0);
-  for (let y = y0 + step; y < y1 - 1e-9; y += step) label(metres(y), x0 - labelHeight * 1.5, y, 0);
-  for (let z = step; z <= z1 + 1e-9; z += step) label(metres(z), x0 - labelHeight * 1.5, y1, z);
-  const [xm, ym] = [(x0 + x1) / 2 + step / 2, (y0 + y1) / 2 + step / 2];
-  label('x [m]', xm, y0 - labelHeight * 2.6, 0, '#c03030');
-  label('y [m]', x0 - labelHeight * 5, ym, 0, '#30a030');
-  label('z [m]', x0, y1, z1 + labelHeight * 1.8, '#3333cc');
+  for (let x = x0 + step; x < x1 - 1e-9; x += step) label(metres(x), x, y0, 0, '#333', [0.5, 1.4]);
+  for (let y = y0 + step; y < y1 - 1e-9; y += step) label(metres(y), x0, y, 0, '#333', [1.3, 0.5]);
+  for (let z = step; z <= z1 + 1e-9; z += step) label(metres(z), x0, y1, z, '#333', [1.3, 0.5]);
+  // Axis titles halfway between two numbers near the middle of their edge.
+  const between = (a, b) => a + step * (Math.floor(Math.round((b - a) / step) / 2) + 0.5);
+  label('x [m]', between(x0, x1), y0, 0, '#c03030', [0.5, 1.4]);
+  label('y [m]', x0, between(y0, y1), 0, '#30a030', [1.2, 0.5]);
+  label('z [m]', x0, y1, z1, '#3333cc', [0.5, -0.4]);
 
   // The desired path (dashed green) and a marker at its current point.
   scene.add(line(data.desired, data.desiredColor, true));

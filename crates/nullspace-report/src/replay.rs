@@ -141,7 +141,7 @@ fn run(input: &ReportInput<'_>, index: usize, view: &RunView<'_>) -> Value {
             .polylines((at.x, at.y, 0.0), (at.x, at.y, at.z), &frames, &tips);
         let mut placed: Vec<Value> = Vec::with_capacity(7 * kinds.len());
         for shape in shapes {
-            // A shape on a link the model cannot place stays where it last was (or at the origin).
+            // A shape on a link the model cannot place is drawn at the origin.
             let link = model.link_pose(&data, q, shape.link);
             let at = link.map_or(Isometry3::identity(), |link| link * shape.origin);
             placed.extend(pose(&at));
