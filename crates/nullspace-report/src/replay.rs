@@ -124,6 +124,9 @@ fn run(input: &ReportInput<'_>, index: usize, view: &RunView<'_>) -> Value {
     let (mut time, mut lines, mut joints, mut poses) = (vec![], vec![], vec![], vec![]);
     let (mut tool, mut base) = (vec![], vec![]);
     for k in frame_rows(log.rows()) {
+        let (Some(&t), Some(h)) = (log.time.get(k), log.h.get(k)) else {
+            continue;
+        };
         let q = log.q_row(k);
         if model.compute(q, &mut data).is_err() {
             continue;
@@ -151,11 +154,10 @@ fn run(input: &ReportInput<'_>, index: usize, view: &RunView<'_>) -> Value {
             floor.translation.vector.z = 0.01;
             placed.extend(pose(&floor));
         }
-        time.push(round(log.time[k]));
+        time.push(round(t));
         lines.push(Value::Array(polylines.into_iter().map(flat).collect()));
         joints.push(flat(frames));
         poses.push(Value::Array(placed));
-        let h = log.h[k];
         tool.push((h[0], h[1], h[2]));
         base.push((at.x, at.y, 0.0));
     }
@@ -176,10 +178,11 @@ fn run(input: &ReportInput<'_>, index: usize, view: &RunView<'_>) -> Value {
 pub(crate) fn data(input: &ReportInput<'_>) -> String {
     let first = input.runs.first().map(|r| r.log);
     let desired = first.map_or(Value::Array(vec![]), |log| {
-        flat(frame_rows(log.rows()).into_iter().map(|k| {
-            let p = log.hd[k];
-            (p[0], p[1], p[2])
-        }))
+        flat(
+            frame_rows(log.rows())
+                .into_iter()
+                .filter_map(|k| log.hd.get(k).map(|p| (p[0], p[1], p[2]))),
+        )
     });
     let value = json!({
         "runs": input.runs.iter().enumerate().map(|(i, r)| run(input, i, r)).collect::<Vec<_>>(),

@@ -1,7 +1,8 @@
 //! A TIAGo-like robot (omnidirectional base, a prismatic torso, seven revolute joints) through
 //! the whole report: the joint figures are grids in the joints' own units with the torso's
 //! violated 0.07 m/s limit on its own plot, no figure labels a tick `-0`, obstacles keep their
-//! shape, and the figures are the same on every rendering.
+//! shape, and the figures are the same on every rendering; the 3D replay of `report.html` holds
+//! every run's frames, joints where the kinematics place them, and the obstacle as it is.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use nullspace_control::TaskKind;
@@ -95,15 +96,18 @@ fn shelf() -> Obstacle {
     }
 }
 
-fn figures(robot: &Robot, logs: &[SimulationLog]) -> Vec<nullspace_report::Figure> {
-    let obstacles = [shelf()];
+fn input<'a>(
+    robot: &'a Robot,
+    logs: &'a [SimulationLog],
+    obstacles: &'a [Obstacle],
+) -> ReportInput<'a> {
     let labels = ["pseudo-inverse", "qp"];
-    let input = ReportInput {
+    ReportInput {
         title: "tiago".into(),
         model: robot,
         arm: ArmLayout::of(robot),
         footprint_radius: Some(0.3),
-        obstacles: &obstacles,
+        obstacles,
         runs: logs
             .iter()
             .zip(labels)
@@ -111,8 +115,12 @@ fn figures(robot: &Robot, logs: &[SimulationLog]) -> Vec<nullspace_report::Figur
             .collect(),
         table: (Vec::new(), Vec::new()),
         scenario: String::new(),
-    };
-    render(&input).unwrap()
+    }
+}
+
+fn figures(robot: &Robot, logs: &[SimulationLog]) -> Vec<nullspace_report::Figure> {
+    let obstacles = [shelf()];
+    render(&input(robot, logs, &obstacles)).unwrap()
 }
 
 fn png_height(png: &[u8]) -> u32 {
@@ -226,5 +234,91 @@ fn stroboscopic_views_are_labelled_and_deterministic() {
         "obstacle",
     ] {
         assert!(top.contains(&entry.to_string()), "{top:?}");
+    }
+}
+
+#[test]
+fn the_replay_holds_every_run_as_the_kinematics_place_it() {
+    let robot = tiago_like();
+    let logs = [log_of(&robot, 0.0), log_of(&robot, 0.3)];
+    let obstacles = [shelf()];
+    let input = input(&robot, &logs, &obstacles);
+    let page = nullspace_report::html(&input, &render(&input).unwrap());
+    assert!(page.contains("<div id=\"replay\""), "no replay section");
+    assert!(
+        page.contains("Copyright 2010-2023 Three.js Authors"),
+        "three.js not inlined"
+    );
+    let start = "<script type=\"application/json\" id=\"replay-data\">";
+    let json = &page[page.find(start).unwrap() + start.len()..];
+    let json = &json[..json.find("</script>").unwrap()];
+    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    let num = |v: &serde_json::Value| v.as_f64().unwrap();
+
+    let runs = data["runs"].as_array().unwrap();
+    let labels: Vec<&str> = runs.iter().map(|r| r["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["pseudo-inverse", "qp"]);
+    // The static figures' colours: tab10 blue, then orange.
+    assert_eq!(
+        (runs[0]["color"].as_str(), runs[1]["color"].as_str()),
+        (Some("#1f77b4"), Some("#ff7f0e"))
+    );
+    for (run, log) in runs.iter().zip(&logs) {
+        let t = run["t"].as_array().unwrap();
+        assert_eq!(t.len(), 41);
+        assert_eq!(num(&t[40]), 4.0);
+        // No collision shapes on this robot: the footprint radius gives a disc under the base.
+        let shapes = run["shapes"].as_array().unwrap();
+        assert_eq!(shapes.len(), 1);
+        assert_eq!(shapes[0]["footprint"], true);
+        assert_eq!(num(&shapes[0]["radius"]), 0.3);
+        for k in [0, 17, 40] {
+            let lines = run["lines"][k].as_array().unwrap();
+            assert_eq!(lines.len(), 1, "a serial chain is one polyline");
+            let line = lines[0].as_array().unwrap();
+            let n = line.len();
+            // The robot's own kinematics at that row: every joint where the replay has it, and
+            // the line ending at the tip link (here the last joint's frame).
+            let mut fk = robot.new_data();
+            robot.compute(log.q_row(k), &mut fk).unwrap();
+            let joints = run["joints"][k].as_array().unwrap();
+            assert_eq!(joints.len(), 3 * 8);
+            for (j, frame) in fk.joint_frames().iter().enumerate() {
+                for axis in 0..3 {
+                    let at = num(&joints[3 * j + axis]);
+                    assert!(
+                        (at - frame.translation.vector[axis]).abs() <= 5e-5,
+                        "frame {k} joint {j}"
+                    );
+                    // Every number is rounded to 1e-4.
+                    assert!((at * 1e4 - (at * 1e4).round()).abs() < 1e-6, "{at}");
+                }
+            }
+            for axis in 0..3 {
+                assert_eq!(line[n - 3 + axis], joints[3 * 7 + axis]);
+                let tool = num(&run["tool"][3 * k + axis]);
+                assert!((tool - log.h[k][axis]).abs() <= 5e-5);
+            }
+            // The links start on the floor under the base, which drives along x at 0.2 m/s.
+            let base = 0.2 * 0.1 * k as f64;
+            assert!((num(&line[0]) - base).abs() <= 5e-5 && num(&line[2]) == 0.0);
+            let disc = run["poses"][k].as_array().unwrap();
+            assert!((num(&disc[0]) - base).abs() <= 5e-5 && num(&disc[2]) == 0.01);
+        }
+        assert_eq!(run["base"].as_array().unwrap().len(), 3 * 41);
+    }
+    assert_eq!(data["desired"].as_array().unwrap().len(), 3 * 41);
+    let shelf = &data["obstacles"][0];
+    assert_eq!(
+        (shelf["kind"].as_str(), shelf["name"].as_str()),
+        (Some("box"), Some("shelf"))
+    );
+    let size: Vec<f64> = shelf["size"].as_array().unwrap().iter().map(num).collect();
+    assert_eq!(size, [0.6, 0.2, 0.05]);
+    // [x, y, z, qx, qy, qz, qw] of a 0.4 rad yaw.
+    let pose: Vec<f64> = shelf["pose"].as_array().unwrap().iter().map(num).collect();
+    let expected = [0.5, 0.4, 1.2, 0.0, 0.0, 0.2f64.sin(), 0.2f64.cos()];
+    for (a, b) in pose.iter().zip(expected) {
+        assert!((a - b).abs() <= 5e-5, "{pose:?}");
     }
 }
