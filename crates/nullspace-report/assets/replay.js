@@ -135,17 +135,25 @@
 
   // The desired path (dashed green) and a marker at its current point.
   scene.add(line(data.desired, data.desiredColor, true));
-  const target = new THREE.Mesh(new THREE.SphereGeometry(span * 0.008, 16, 12), new THREE.MeshBasicMaterial({ color: data.desiredColor }));
+  // Links as thick as about 1/80 of the robot (at its first frame), 4 to 20 mm.
+  const first = new THREE.Box3();
+  runs[0].lines[0].forEach((l) => points(l).forEach((p) => first.expandByPoint(p)));
+  const linkRadius = Math.max(0.004, Math.min(0.02, first.getSize(new THREE.Vector3()).length() / 80));
+  const target = new THREE.Mesh(new THREE.SphereGeometry(linkRadius * 1.6, 16, 12), new THREE.MeshBasicMaterial({ color: data.desiredColor }));
   scene.add(target);
 
   // Each run: its tool path, platform path and robot, in its solver colour.
   const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 12);
   const up = new THREE.Vector3(0, 1, 0);
-  const linkRadius = Math.min(0.02, span * 0.006);
   const models = runs.map((r) => {
     const group = new THREE.Group();
     const color = new THREE.Color(r.color);
-    group.add(line(r.tool, color, false));
+    // The tool path: faint in full, solid up to the time shown.
+    const whole = line(r.tool, color, false);
+    whole.material.transparent = true;
+    whole.material.opacity = 0.3;
+    const trail = line(r.tool, color, false);
+    group.add(whole, trail);
     if (r.base) group.add(line(r.base, color, true));
     const solid = new THREE.MeshLambertMaterial({ color: color.clone().multiplyScalar(0.75) });
     const shell = new THREE.MeshLambertMaterial({ color: color, transparent: true, opacity: 0.35, depthWrite: false });
@@ -169,10 +177,10 @@
       group.add(m);
       return m;
     });
-    const tool = new THREE.Mesh(new THREE.SphereGeometry(span * 0.007, 16, 12), new THREE.MeshBasicMaterial({ color: color }));
+    const tool = new THREE.Mesh(new THREE.SphereGeometry(linkRadius * 1.4, 16, 12), new THREE.MeshBasicMaterial({ color: color }));
     group.add(tool);
     scene.add(group);
-    return { run: r, group, shapes, segments, joints, tool };
+    return { run: r, group, shapes, segments, joints, tool, trail };
   });
 
   // The frame of run `r` shown at time `t`: the last one at or before it.
@@ -204,6 +212,7 @@
     const js = r.joints[k];
     m.joints.forEach((j, i) => j.position.set(js[3 * i], js[3 * i + 1], js[3 * i + 2]));
     m.tool.position.set(r.tool[3 * k], r.tool[3 * k + 1], r.tool[3 * k + 2]);
+    m.trail.geometry.setDrawRange(0, k + 1);
   };
 
   // Camera and orbit about `centre`: azimuth and elevation in radians, distance in metres.
@@ -267,10 +276,26 @@
   slider.min = start; slider.max = end; slider.step = dt > 0 ? dt : 'any';
   let time = start;
   const digits = dt > 0 && dt < 0.01 ? 3 : 2;
+  // "Follow the robot": the orbit turns about the first shown robot as it moves.
+  const follow = document.getElementById('replay-follow');
+  const robotBox = () => {
+    const m = models.find((m) => m.group.visible) || models[0];
+    const around = new THREE.Box3();
+    m.run.lines[frameAt(m.run, time)].forEach((l) => points(l).forEach((p) => around.expandByPoint(p)));
+    return around;
+  };
+  const track = () => { if (follow.checked) robotBox().getCenter(orbit.centre); };
+  follow.addEventListener('change', () => {
+    if (follow.checked) orbit.dist = Math.max(robotBox().getSize(new THREE.Vector3()).length() * 3.5, 0.5);
+    else Object.assign(orbit, { dist: home.dist, centre: home.centre.clone() });
+    track();
+    render();
+  });
   const show = (t) => {
     time = Math.max(start, Math.min(end, t));
     slider.value = time;
     models.forEach((m) => pose(m, frameAt(m.run, time)));
+    track();
     const k = frameAt(runs[0], time);
     target.position.set(data.desired[3 * k], data.desired[3 * k + 1], data.desired[3 * k + 2]);
     shown.textContent = 't = ' + time.toFixed(digits) + ' s of ' + end.toFixed(digits) + ' s';
@@ -295,6 +320,7 @@
   });
   slider.addEventListener('input', () => { stop(); show(Number(slider.value)); });
   document.getElementById('replay-reset').addEventListener('click', () => {
+    follow.checked = false;
     Object.assign(orbit, { az: home.az, el: home.el, dist: home.dist, centre: home.centre.clone() });
     render();
   });
@@ -337,8 +363,8 @@
     }
     render();
   };
-  // `#replay&t=12&runs=0,2`: the replay alone, filling the window, at t = 12 s, showing only
-  // runs 0 and 2 (in the order of the summary table's columns).
+  // `#replay&t=12&runs=0,2&follow`: the replay alone, filling the window, at t = 12 s, showing
+  // only runs 0 and 2 (in the order of the summary table's columns), following the robot.
   const fromHash = () => {
     const words = location.hash.replace(/^#/, '').split('&');
     const value = (key) => words.filter((w) => w.startsWith(key + '=')).map((w) => w.slice(key.length + 1))[0];
@@ -351,6 +377,10 @@
       showRuns((i) => list.includes(i));
     }
     resize();
+    if (words.includes('follow') !== follow.checked) {
+      follow.checked = !follow.checked;
+      follow.dispatchEvent(new Event('change'));
+    }
     const t = Number(value('t'));
     show(value('t') !== undefined && Number.isFinite(t) ? t : time);
   };
