@@ -400,7 +400,7 @@ fn every_shipped_scenario_runs_with_both_solvers() {
             }
         }
     }
-    assert!(count >= 6, "found {count} scenarios");
+    assert!(count >= 10, "found {count} scenarios");
 }
 
 #[test]

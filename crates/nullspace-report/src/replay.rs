@@ -66,10 +66,20 @@ fn pose(iso: &Isometry3<f64>) -> [Value; 7] {
     [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(round)
 }
 
-/// A robot primitive; cylinders and capsules lie along their local z.
+/// At most this many vertices of a collision mesh are drawn (evenly strided).
+const MESH_POINTS: usize = 600;
+
+/// A robot primitive; cylinders and capsules lie along their local z; a mesh as (some of) its
+/// vertices, in the shape's frame (not drawn yet).
 fn primitive(primitive: &Primitive) -> Value {
     match *primitive {
         Primitive::Box { size } => json!({"kind": "box", "size": [size.x, size.y, size.z]}),
+        Primitive::Mesh(ref mesh) => {
+            let points = mesh.points();
+            let stride = points.len().div_ceil(MESH_POINTS).max(1);
+            let kept = points.iter().step_by(stride).map(|p| (p.x, p.y, p.z));
+            json!({"kind": "hull", "points": flat(kept)})
+        }
         Primitive::Cylinder { radius, length } => {
             json!({"kind": "cylinder", "radius": radius, "length": length})
         }
@@ -223,6 +233,19 @@ mod tests {
         let rows = frame_rows(100_001);
         assert!(rows.len() <= MAX_FRAMES, "{}", rows.len());
         assert_eq!((rows[0], rows[rows.len() - 1]), (0, 100_000));
+    }
+
+    #[test]
+    fn a_mesh_sends_at_most_its_cap_of_vertices() {
+        let points: Vec<nalgebra::Point3<f64>> = (0..1500)
+            .map(|i| nalgebra::Point3::new(i as f64 * 1e-3, 0.0, 0.5))
+            .collect();
+        let mesh = Primitive::Mesh(nullspace_kinematics::MeshPoints::new(points, "arm.stl"));
+        let shape = primitive(&mesh);
+        assert_eq!(shape["kind"], "hull");
+        let sent = shape["points"].as_array().unwrap();
+        assert_eq!(sent.len(), 3 * 500);
+        assert_eq!(sent[3], json!(0.003));
     }
 
     #[test]

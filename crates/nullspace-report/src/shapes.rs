@@ -7,17 +7,19 @@ use nullspace_objectives::{Obstacle, ObstacleShape};
 
 type P3 = (f64, f64, f64);
 
-/// A convex solid in its local frame (cylinders and capsules along local z, centred).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A convex solid in its local frame (cylinders and capsules along local z, centred; a mesh
+/// as the convex hull of its vertices).
+#[derive(Debug, Clone, PartialEq)]
 enum Form {
     Cuboid { half: Vector3<f64> },
     Cylinder { radius: f64, half: f64 },
     Ball { radius: f64 },
     Capsule { radius: f64, half: f64 },
+    Hull { points: Vec<Point3<f64>> },
 }
 
 /// A solid at a world pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Solid {
     form: Form,
     pose: Isometry3<f64>,
@@ -45,16 +47,19 @@ impl Solid {
 
     /// A robot's collision shape on a link at world pose `link`.
     pub(crate) fn collision(shape: &CollisionShape, link: &Isometry3<f64>) -> Self {
-        let form = match shape.primitive {
+        let form = match &shape.primitive {
             Primitive::Box { size } => Form::Cuboid { half: size / 2.0 },
             Primitive::Cylinder { radius, length } => Form::Cylinder {
-                radius,
+                radius: *radius,
                 half: length / 2.0,
             },
-            Primitive::Sphere { radius } => Form::Ball { radius },
+            Primitive::Sphere { radius } => Form::Ball { radius: *radius },
             Primitive::Capsule { radius, length } => Form::Capsule {
-                radius,
+                radius: *radius,
                 half: length / 2.0,
+            },
+            Primitive::Mesh(mesh) => Form::Hull {
+                points: mesh.points().to_vec(),
             },
         };
         Solid {
@@ -77,17 +82,18 @@ impl Solid {
     /// and capsule ends.
     pub(crate) fn silhouette(&self, view: &Vector3<f64>) -> Vec<P3> {
         let centre = self.pose.translation.vector;
-        match self.form {
-            Form::Cuboid { half } => corners(half).map(|c| self.world(c)).to_vec(),
-            Form::Cylinder { radius, half } => [-half, half]
+        match &self.form {
+            Form::Cuboid { half } => corners(*half).map(|c| self.world(c)).to_vec(),
+            Form::Cylinder { radius, half } => [-*half, *half]
                 .iter()
-                .flat_map(|&z| circle(centre + self.axis() * z, &self.axis(), radius))
+                .flat_map(|&z| circle(centre + self.axis() * z, &self.axis(), *radius))
                 .collect(),
-            Form::Ball { radius } => circle(centre, view, radius),
-            Form::Capsule { radius, half } => [-half, half]
+            Form::Ball { radius } => circle(centre, view, *radius),
+            Form::Capsule { radius, half } => [-*half, *half]
                 .iter()
-                .flat_map(|&z| circle(centre + self.axis() * z, view, radius))
+                .flat_map(|&z| circle(centre + self.axis() * z, view, *radius))
                 .collect(),
+            Form::Hull { points } => points.iter().map(|p| self.world(*p)).collect(),
         }
     }
 
@@ -115,9 +121,9 @@ impl Solid {
             ring.extend(ring.first().copied());
             ring
         };
-        match self.form {
+        match &self.form {
             Form::Cuboid { half } => {
-                let c = corners(half).map(|c| self.world(c));
+                let c = corners(*half).map(|c| self.world(c));
                 // Corner k has bit 0 for x, bit 1 for y, bit 2 for z: edges join corners one bit apart.
                 (0..8)
                     .flat_map(|a: usize| [1, 2, 4].map(move |bit| (a, a ^ bit)))
@@ -126,25 +132,28 @@ impl Solid {
                     .collect()
             }
             Form::Cylinder { radius, half } => {
-                let mut edges: Vec<Vec<P3>> = [-half, half]
+                let mut edges: Vec<Vec<P3>> = [-*half, *half]
                     .iter()
-                    .map(|&z| closed(circle(centre + axis * z, &axis, radius)))
+                    .map(|&z| closed(circle(centre + axis * z, &axis, *radius)))
                     .collect();
-                edges.extend(sides(radius, half));
+                edges.extend(sides(*radius, *half));
                 edges
             }
             Form::Ball { radius } => vec![
-                closed(circle(centre, view, radius)),
-                closed(circle(centre, &axis, radius)),
+                closed(circle(centre, view, *radius)),
+                closed(circle(centre, &axis, *radius)),
             ],
             Form::Capsule { radius, half } => {
-                let mut edges: Vec<Vec<P3>> = [-half, half]
+                let mut edges: Vec<Vec<P3>> = [-*half, *half]
                     .iter()
-                    .map(|&z| closed(circle(centre + axis * z, view, radius)))
+                    .map(|&z| closed(circle(centre + axis * z, view, *radius)))
                     .collect();
-                edges.extend(sides(radius, half));
+                edges.extend(sides(*radius, *half));
                 edges
             }
+            // A hull's wireframe would be its every face; its outline seen along `view` says
+            // as much at figure size.
+            Form::Hull { .. } => vec![closed(outline_along(&self.silhouette(view), view))],
         }
     }
 }
@@ -174,6 +183,27 @@ fn circle(centre: Vector3<f64>, normal: &Vector3<f64>, radius: f64) -> Vec<P3> {
             let p = centre + (a * t.cos() + b * t.sin()) * radius;
             (p.x, p.y, p.z)
         })
+        .collect()
+}
+
+/// The points of `points` on the outline of their projection along `view`, in order.
+fn outline_along(points: &[P3], view: &Vector3<f64>) -> Vec<P3> {
+    let n = Unit::try_new(*view, 1e-12).unwrap_or(Vector3::z_axis());
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let a = n.cross(&helper).normalize();
+    let b = n.cross(&a);
+    let flat = |p: &P3| {
+        let v = Vector3::new(p.0, p.1, p.2);
+        (v.dot(&a), v.dot(&b))
+    };
+    let projected: Vec<(f64, f64)> = points.iter().map(flat).collect();
+    crate::plot::convex_hull(&projected)
+        .iter()
+        .filter_map(|q| points.iter().find(|p| flat(p) == *q).copied())
         .collect()
 }
 
@@ -254,5 +284,32 @@ mod tests {
         let outline = top_outline(&Solid::collision(&shape, &Isometry3::identity()));
         let stadium = 0.4 * 0.1 + std::f64::consts::PI * 0.05 * 0.05;
         assert!((area(&outline) - stadium).abs() < 0.01 * stadium);
+    }
+
+    #[test]
+    fn a_mesh_is_its_hull_from_above_and_in_3d() {
+        // A unit cube's corners and its face centres (inside the hull), turned a quarter about z.
+        let mut points: Vec<Point3<f64>> = corners(Vector3::repeat(0.5)).to_vec();
+        points.extend([Point3::new(0.5, 0.0, 0.0), Point3::new(0.0, 0.0, 0.5)]);
+        let shape = CollisionShape {
+            link: 0,
+            origin: Isometry3::rotation(Vector3::z() * std::f64::consts::FRAC_PI_4),
+            primitive: Primitive::Mesh(nullspace_kinematics::MeshPoints::new(points, "cube.stl")),
+            source: nullspace_kinematics::ShapeSource::Urdf,
+        };
+        let solid = Solid::collision(&shape, &Isometry3::translation(1.0, 0.0, 0.0));
+        let outline = top_outline(&solid);
+        assert_eq!(outline.len(), 4, "{outline:?}");
+        assert!((area(&outline) - 1.0).abs() < 1e-12);
+        let half_diagonal = 0.5 * 2f64.sqrt();
+        assert!(
+            outline
+                .iter()
+                .any(|p| (p.0 - (1.0 + half_diagonal)).abs() < 1e-12)
+        );
+        // Its 3D outline seen from the side is one closed ring of the hull's corners.
+        let edges = solid.edges(&Vector3::y());
+        assert_eq!(edges.len(), 1);
+        assert_eq!(edges[0].first(), edges[0].last());
     }
 }
