@@ -79,14 +79,16 @@ fn report_loads_in_chromium_with_every_figure() {
     }
     let page = out.join("report.html");
     let html = fs::read_to_string(&page).unwrap();
-    // three.js, inlined, names the XHTML namespace and its own web site in a warning: apart from
-    // that vendored file, the page holds no address at all.
-    let three = fs::read_to_string(format!(
-        "{ROOT}/crates/nullspace-report/assets/three.min.js"
-    ))
-    .unwrap();
-    assert!(html.contains(&three), "report.html inlines three.js");
-    let own = html.replace(&three, "");
+    // three.js, inlined, names the XHTML namespace and its own web site in a warning, and its
+    // convex hull credits the code it ports: apart from those vendored files, the page holds
+    // no address at all.
+    let mut own = html.clone();
+    for asset in ["three.min.js", "convex-hull.js"] {
+        let text =
+            fs::read_to_string(format!("{ROOT}/crates/nullspace-report/assets/{asset}")).unwrap();
+        assert!(own.contains(&text), "report.html inlines {asset}");
+        own = own.replace(&text, "");
+    }
     assert!(
         !own.contains("http://") && !own.contains("https://"),
         "the report must not need the network"

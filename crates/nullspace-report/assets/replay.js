@@ -34,8 +34,8 @@
   const scene = new THREE.Scene();
   scene.add(new THREE.HemisphereLight(0xffffff, 0x888888, 1.6));
   const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+  scene.add(sun, sun.target);
   sun.position.set(3, -4, 8);
-  scene.add(sun);
 
   // Geometry: three.js's cylinders and capsules lie along y; ours along z.
   const alongZ = (g) => g.rotateX(Math.PI / 2);
@@ -45,8 +45,19 @@
       case 'sphere': return new THREE.SphereGeometry(s.radius, 24, 16);
       case 'cylinder': return alongZ(new THREE.CylinderGeometry(s.radius, s.radius, s.length, 32));
       case 'capsule': return alongZ(new THREE.CapsuleGeometry(s.radius, s.length, 6, 16));
+      case 'hull': return hull(points(s.points));
       default: return null;
     }
+  };
+  // A mesh's convex hull; its vertices as dots when they span no volume.
+  const hull = (vertices) => {
+    try {
+      const g = new ThreeConvexGeometry(vertices);
+      if (g.attributes.position.count > 0) return g;
+    } catch (e) { /* flat or too few points */ }
+    const g = new THREE.BufferGeometry().setFromPoints(vertices);
+    g.isPoints = true;
+    return g;
   };
   const place = (object, p, offset) => {
     object.position.set(p[offset], p[offset + 1], p[offset + 2]);
@@ -110,9 +121,7 @@
     ctx.font = font;
     canvas.width = Math.ceil(ctx.measureText(text).width) + 8;
     canvas.height = 52;
-    ctx.font = font;
-    ctx.fillStyle = color || '#333';
-    ctx.textBaseline = 'middle';
+    Object.assign(ctx, { font: font, fillStyle: color, textBaseline: 'middle' });
     ctx.fillText(text, 4, 26);
     const texture = new THREE.CanvasTexture(canvas);
     texture.colorSpace = THREE.SRGBColorSpace;
@@ -150,8 +159,7 @@
     const color = new THREE.Color(r.color);
     // The tool path: faint in full, solid up to the time shown.
     const whole = line(r.tool, color, false);
-    whole.material.transparent = true;
-    whole.material.opacity = 0.3;
+    Object.assign(whole.material, { transparent: true, opacity: 0.3 });
     const trail = line(r.tool, color, false);
     group.add(whole, trail);
     if (r.base) group.add(line(r.base, color, true));
@@ -160,7 +168,9 @@
     const platform = new THREE.MeshLambertMaterial({ color: color, transparent: true, opacity: 0.6, depthWrite: false });
     const shapes = r.shapes.map((s) => {
       const g = geometry(s);
-      const mesh = new THREE.Mesh(g || new THREE.BufferGeometry(), s.footprint ? platform : shell);
+      const mesh = g && g.isPoints
+        ? new THREE.Points(g, new THREE.PointsMaterial({ color: color, size: 4, sizeAttenuation: false }))
+        : new THREE.Mesh(g || new THREE.BufferGeometry(), s.footprint ? platform : shell);
       group.add(mesh);
       return mesh;
     });
@@ -330,14 +340,10 @@
   canvas.tabIndex = 0;
   const toggles = document.getElementById('replay-runs');
   const checks = models.map((m) => {
-    const item = document.createElement('label');
-    item.className = 'replay-run';
-    const check = document.createElement('input');
-    check.type = 'checkbox';
-    check.checked = true;
+    const item = Object.assign(document.createElement('label'), { className: 'replay-run' });
+    const check = Object.assign(document.createElement('input'), { type: 'checkbox', checked: true });
     check.addEventListener('change', () => { m.group.visible = check.checked; render(); });
-    const swatch = document.createElement('span');
-    swatch.className = 'replay-swatch';
+    const swatch = Object.assign(document.createElement('span'), { className: 'replay-swatch' });
     swatch.style.background = m.run.color;
     item.append(check, swatch, m.run.label);
     toggles.appendChild(item);

@@ -21,6 +21,9 @@ pub const MAX_FRAMES: usize = 2000;
 
 /// three.js 0.159.0, the UMD build (`assets/README.md` says where it comes from).
 const THREE: &str = include_str!("../assets/three.min.js");
+/// three.js's `ConvexHull` and `ConvexGeometry` (examples, MIT) for a classic script: the hulls
+/// of mesh collision shapes.
+const HULL: &str = include_str!("../assets/convex-hull.js");
 /// The page script of the replay.
 const SCRIPT: &str = include_str!("../assets/replay.js");
 
@@ -70,7 +73,7 @@ fn pose(iso: &Isometry3<f64>) -> [Value; 7] {
 const MESH_POINTS: usize = 600;
 
 /// A robot primitive; cylinders and capsules lie along their local z; a mesh as (some of) its
-/// vertices, in the shape's frame (not drawn yet).
+/// vertices, in the shape's frame, of which the page draws the convex hull.
 fn primitive(primitive: &Primitive) -> Value {
     match *primitive {
         Primitive::Box { size } => json!({"kind": "box", "size": [size.x, size.y, size.z]}),
@@ -212,6 +215,8 @@ pub(crate) fn section(input: &ReportInput<'_>) -> String {
     html.push_str(&data(input));
     html.push_str("</script>\n<script>\n");
     html.push_str(THREE);
+    html.push_str("\n</script>\n<script>\n");
+    html.push_str(HULL);
     html.push_str("\n</script>\n<script>\n");
     html.push_str(SCRIPT);
     html.push_str("\n</script>\n");
