@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+mod acceleration;
 mod error;
 mod expression;
 mod faults;
@@ -17,6 +18,7 @@ mod log;
 mod metrics;
 mod plant;
 mod simulation;
+mod target_frame;
 mod trajectory;
 mod units;
 
@@ -25,10 +27,11 @@ pub use expression::{MAX_EXPRESSION_LEN, TimeExpression, evaluate_constant};
 pub use faults::{FaultInjector, Faults};
 pub use log::{ExtraColumns, SimulationLog, StepRecord, TaskColumns};
 pub use metrics::{
-    Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation,
-    TaskMetrics, Timing, real, real_or_null,
+    AccelerationStats, Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics,
+    MinMean, Relaxation, TaskMetrics, Timing, real, real_or_null,
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
+pub use target_frame::TargetFrame;
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
 pub use units::{task_axis_unit, task_error_unit};
