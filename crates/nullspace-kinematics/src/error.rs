@@ -100,6 +100,32 @@ pub enum KinematicsError {
         /// Which role the link was asked to play (`base link`, `tip link`).
         role: &'static str,
     },
+    /// An SRDF file is not well-formed XML, is not a `<robot>` document, or has an entry
+    /// without a required attribute.
+    #[error("cannot parse SRDF {}: line {line}, column {column}: {message}", path.display())]
+    Srdf {
+        /// The SRDF file (or `<string>` when parsed from memory).
+        path: PathBuf,
+        /// 1-based line of the problem.
+        line: u32,
+        /// 1-based column of the problem.
+        column: u32,
+        /// What is wrong.
+        message: String,
+    },
+    /// A self-collision exclusion (an SRDF `<disable_collisions>` or the manifest's
+    /// `collision.self_exclude`) names a link the URDF does not declare.
+    #[error("{}: {field} names link `{link}`, which the URDF does not declare{}", path.display(), did_you_mean(suggestion.as_deref()))]
+    UnknownPairLink {
+        /// The SRDF or manifest file.
+        path: PathBuf,
+        /// Where in it (`line 12: <disable_collisions link2>`, `collision.self_exclude[1][0]`).
+        field: String,
+        /// The link name as written.
+        link: String,
+        /// The closest declared link name, when one is close.
+        suggestion: Option<String>,
+    },
     /// The tip link is not a descendant of the base link.
     #[error("{}: tip link `{tip}` is not below base link `{base}` in the URDF tree", path.display())]
     TipNotBelowBase {

@@ -34,6 +34,7 @@ mod geometry;
 mod manifest;
 mod model;
 mod robot;
+mod self_collision;
 #[cfg(feature = "urdf")]
 mod urdf;
 mod warning;
@@ -50,8 +51,11 @@ pub use manifest::{
 };
 pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
 pub use robot::Robot;
+pub use self_collision::{PairExclusion, SelfCollision};
 #[cfg(feature = "urdf")]
-pub use urdf::{CollisionGeometry, MAX_XML_DEPTH, MeshOptions, UrdfDocument};
+pub use urdf::{
+    CollisionGeometry, DisabledPair, MAX_XML_DEPTH, MeshOptions, SrdfDocument, UrdfDocument,
+};
 pub use warning::LoadWarning;
 pub use wheels::{DifferentialDrive, WheelsSpec};
 

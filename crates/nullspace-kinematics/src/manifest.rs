@@ -22,6 +22,10 @@
 //! [collision]                 # optional
 //! strict_geometry = false     # true: a mesh that cannot be used is an error, not a warning
 //! max_hull_vertices = 32      # optional cap on each mesh's collision hull
+//! # self-collision (off unless srdf or self_exclude is given, or self_collision = true):
+//! srdf = "akasha.srdf"        # <disable_collisions> pairs, relative to this file
+//! self_exclude = [["link2", "tool"]]  # further link pairs never checked
+//! # self_collision = true     # on without an SRDF (adjacent links still excluded)
 //! ```
 
 use std::collections::BTreeMap;
@@ -77,6 +81,24 @@ pub struct CollisionSpec {
     pub strict_geometry: bool,
     /// The most vertices a mesh's collision hull keeps (at least 4); default: the exact hull.
     pub max_hull_vertices: Option<usize>,
+    /// Whether pairs of the robot's own bodies are checked (self-collision); default: on
+    /// when `srdf` or `self_exclude` is given, off otherwise.
+    pub self_collision: Option<bool>,
+    /// An SRDF file (relative to the manifest) whose `<disable_collisions>` pairs are never
+    /// checked for self-collision.
+    pub srdf: Option<PathBuf>,
+    /// Further link pairs never checked for self-collision, e.g. `[["arm_1_link", "arm_3_link"]]`.
+    #[serde(default)]
+    pub self_exclude: Vec<[String; 2]>,
+}
+
+impl CollisionSpec {
+    /// Whether self-collision is on: `self_collision`, or by default whether an `srdf` or a
+    /// `self_exclude` list is given.
+    pub fn self_collision_enabled(&self) -> bool {
+        self.self_collision
+            .unwrap_or(self.srdf.is_some() || !self.self_exclude.is_empty())
+    }
 }
 
 /// A platform footprint.
@@ -200,6 +222,9 @@ impl RobotManifest {
             manifest.urdf = folder.join(&manifest.urdf);
         }
         let folder = path.parent().unwrap_or_else(|| Path::new("."));
+        if let Some(srdf) = manifest.collision.srdf.as_mut().filter(|p| p.is_relative()) {
+            *srdf = folder.join(&*srdf);
+        }
         for dir in &mut manifest.mesh_paths {
             if dir.is_relative() {
                 *dir = tidy(&folder.join(&*dir));

@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 pub use crate::data::{Configuration, KinematicsData, Limits};
-use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError, SelfCollision};
 
 /// A robot's kinematics: coordinates `q`, inputs `v`, forward kinematics and the Jacobian.
 ///
@@ -41,6 +41,12 @@ pub trait KinematicModel: Send + Sync {
     /// The wheels of a differential-drive base, when the robot declares them (the manifest's
     /// `[base.wheels]`); `None` by default.
     fn differential_drive(&self) -> Option<&DifferentialDrive> {
+        None
+    }
+
+    /// Which pairs of the model's own links are checked for self-collision; `None` (the
+    /// default) when self-collision is off.
+    fn self_collision(&self) -> Option<&SelfCollision> {
         None
     }
 

@@ -6,9 +6,11 @@ use nalgebra::{Isometry3, Vector3};
 
 use super::Robot;
 use crate::manifest::{CollisionSpec, RobotManifest};
-use crate::urdf::{MeshOptions, UrdfDocument};
+use crate::urdf::validate::closest;
+use crate::urdf::{MeshOptions, SrdfDocument, UrdfDocument};
 use crate::{
-    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, Primitive, ShapeSource,
+    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, PairExclusion, Primitive,
+    SelfCollision, ShapeSource,
 };
 
 impl Robot {
@@ -156,6 +158,10 @@ impl Robot {
                 })?;
         }
         robot.apply_collision_spec(path, &manifest.collision)?;
+        if manifest.collision.self_collision_enabled() {
+            let rules = self_collision_rules(path, &doc, &robot, &manifest.collision)?;
+            robot.set_self_collision(Some(rules));
+        }
         for (joint, limits) in &manifest.joint_limits {
             let context = format!("{}: joint_limits", path.display());
             robot.override_joint_limits(
@@ -257,4 +263,53 @@ fn check_joint_names(
         });
     }
     Ok(())
+}
+
+/// The self-collision rules of `robot`: its tree, less the SRDF's `<disable_collisions>` and
+/// the manifest's `self_exclude` pairs. A name the URDF does not declare is an error naming the
+/// file, the entry and the link; a URDF link outside the robot's tree has no bodies and its
+/// pairs are skipped (an SRDF covers the whole URDF).
+fn self_collision_rules(
+    manifest: &Path,
+    doc: &UrdfDocument,
+    robot: &Robot,
+    spec: &CollisionSpec,
+) -> Result<SelfCollision, KinematicsError> {
+    let mut rules = SelfCollision::new(robot.chain(), robot.collision_shapes());
+    let lookup = |path: &Path, field: String, link: &str| {
+        if let Some(i) = robot.chain().links.iter().position(|l| l.name == link) {
+            return Ok(Some(i));
+        }
+        let declared = doc.robot.links.iter().map(|l| l.name.as_str());
+        if doc.robot.links.iter().any(|l| l.name == link) {
+            return Ok(None);
+        }
+        Err(KinematicsError::UnknownPairLink {
+            path: path.to_path_buf(),
+            field,
+            link: link.to_string(),
+            suggestion: closest(link, declared),
+        })
+    };
+    if let Some(srdf_path) = &spec.srdf {
+        let srdf = SrdfDocument::read(srdf_path)?;
+        for pair in &srdf.disabled {
+            let field =
+                |attribute: &str| format!("line {}: <disable_collisions {attribute}>", pair.line);
+            let a = lookup(srdf_path, field("link1"), &pair.link1)?;
+            let b = lookup(srdf_path, field("link2"), &pair.link2)?;
+            if let (Some(a), Some(b)) = (a, b) {
+                rules.disable(a, b, PairExclusion::Srdf);
+            }
+        }
+    }
+    for (i, [link1, link2]) in spec.self_exclude.iter().enumerate() {
+        let field = |j: usize| format!("collision.self_exclude[{i}][{j}]");
+        let a = lookup(manifest, field(0), link1)?;
+        let b = lookup(manifest, field(1), link2)?;
+        if let (Some(a), Some(b)) = (a, b) {
+            rules.disable(a, b, PairExclusion::Manifest);
+        }
+    }
+    Ok(rules)
 }

@@ -4,7 +4,8 @@ use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
 use crate::model::{KinematicModel, KinematicsData, Limits};
 use crate::{
-    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, LoadWarning, ShapeSource,
+    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, LoadWarning,
+    SelfCollision, ShapeSource,
 };
 
 #[cfg(feature = "urdf")]
@@ -53,6 +54,8 @@ pub struct Robot {
     warnings: Vec<LoadWarning>,
     /// The wheels of a differential-drive base.
     drive: Option<DifferentialDrive>,
+    /// Which pairs of its own links are checked for self-collision, when it is on.
+    self_collision: Option<SelfCollision>,
     /// The names of `chain.links`, for frames by name.
     link_names: Vec<String>,
     /// The tip links, the tool first.
@@ -107,6 +110,7 @@ impl Robot {
             collision: Vec::new(),
             warnings: Vec::new(),
             drive: None,
+            self_collision: None,
         }
     }
 
@@ -258,6 +262,12 @@ impl Robot {
     /// shape's `link` indexes [`Chain::links`]).
     pub fn set_collision_shapes(&mut self, shapes: Vec<CollisionShape>) {
         self.collision = shapes;
+    }
+
+    /// Turns self-collision on with `rules` (built from [`Robot::chain`]) or off (`None`);
+    /// a manifest does it with its `[collision]` `self_collision`, `srdf`, `self_exclude`.
+    pub fn set_self_collision(&mut self, rules: Option<SelfCollision>) {
+        self.self_collision = rules;
     }
 
     /// What the robot was loaded without, said once: mesh collision shapes that could not be

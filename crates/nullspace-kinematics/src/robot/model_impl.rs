@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 use super::Robot;
 use crate::model::{KinematicModel, KinematicsData, Limits, check_len, check_state};
-use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError, SelfCollision};
 
 impl KinematicModel for Robot {
     fn name(&self) -> &str {
@@ -37,6 +37,10 @@ impl KinematicModel for Robot {
 
     fn differential_drive(&self) -> Option<&DifferentialDrive> {
         self.drive.as_ref()
+    }
+
+    fn self_collision(&self) -> Option<&SelfCollision> {
+        self.self_collision.as_ref()
     }
 
     fn link_names(&self) -> &[String] {

@@ -14,12 +14,14 @@ use crate::{KinematicsError, XmlProblem};
 
 mod collision;
 mod mesh;
+mod srdf;
 mod tree;
-mod validate;
+pub(crate) mod validate;
 mod xml_scan;
 
 pub use collision::CollisionGeometry;
 pub use mesh::MeshOptions;
+pub use srdf::{DisabledPair, SrdfDocument};
 pub use xml_scan::MAX_XML_DEPTH;
 
 /// A parsed URDF together with the file it came from (for error messages).
