@@ -2,8 +2,6 @@
 
 use nalgebra::{DVector, Isometry3};
 use nullspace_kinematics::Configuration;
-#[cfg(feature = "collision")]
-use nullspace_objectives::CollisionView;
 use nullspace_objectives::tasks::TaskTarget;
 use nullspace_objectives::{ObjectiveError, StepContext};
 use nullspace_solvers::{RedundancySolver, SolveReport, SolverError};
@@ -70,10 +68,7 @@ impl TrackingController {
         let ctx = match &mut self.collision {
             Some((collision, data)) => {
                 data.update(collision, &config);
-                ctx.with_collision(CollisionView {
-                    model: collision,
-                    proximities: data.proximities(),
-                })
+                ctx.with_collision(data.view(collision))
             }
             None => ctx,
         };

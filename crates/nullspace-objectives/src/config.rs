@@ -32,7 +32,7 @@ pub type ConstantEvaluator<'a> = &'a dyn Fn(&str) -> Result<f64, String>;
 pub struct BuildContext<'a> {
     /// The robot model.
     pub robot: &'a dyn KinematicModel,
-    /// Bodies and obstacles, when there are obstacles.
+    /// Bodies and obstacles, when there are obstacles or the robot has self-collision on.
     #[cfg(feature = "collision")]
     pub collision: Option<&'a CollisionModel>,
     /// Evaluates constant expressions (`"2*pi/3"`); the scenario supplies exmex's.
@@ -61,6 +61,22 @@ impl BuildContext<'_> {
             field: "kind".into(),
             message: "needs [[obstacles]] in the scenario".into(),
         })
+    }
+}
+
+impl BuildContext<'_> {
+    /// The collision model with its self-collision pairs, or an error saying that the robot's
+    /// manifest must turn self-collision on.
+    #[cfg(feature = "collision")]
+    pub fn self_collision(&self) -> Result<&CollisionModel, ObjectiveError> {
+        self.collision
+            .filter(|c| !c.self_pairs().pairs().is_empty())
+            .ok_or_else(|| ObjectiveError::Config {
+                field: "kind".into(),
+                message: "needs self-collision pairs: turn self-collision on in the robot's \
+                          manifest ([collision] srdf, self_exclude or self_collision = true)"
+                    .into(),
+            })
     }
 }
 

@@ -14,7 +14,8 @@
 //!
 //! * `collision` (default): parry3d-f64 and glamx; the collision model and data, obstacles,
 //!   [`StepContext`]'s proximities, and the objectives and limits that read them
-//!   (`PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`). Without it: posture,
+//!   (`PlatformAvoidance`, `BodyRepulsion`, `CollisionDamper`, and between the robot's own
+//!   bodies `SelfRepulsion`, `SelfCollisionDamper`). Without it: posture,
 //!   manipulability gradient, joint-limit avoidance and the velocity, position and acceleration
 //!   limits, on nalgebra and the solvers' `dense` kernels (no Clarabel).
 
@@ -31,7 +32,7 @@ pub mod tasks;
 #[cfg(feature = "collision")]
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, HullInfo, Obstacle, ObstacleConfig,
-    ObstacleShape, Proximity, THICKENING,
+    ObstacleShape, Proximity, SelfClearance, SelfPair, SelfPairs, SelfProximity, THICKENING,
 };
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
@@ -40,10 +41,13 @@ pub use limits::{
     PositionLimitConfig, VelocityLimit, WheelSpeedLimit, WheelSpeedLimitConfig,
 };
 #[cfg(feature = "collision")]
-pub use limits::{CollisionDamper, CollisionDamperConfig};
+pub use limits::{
+    CollisionDamper, CollisionDamperConfig, SelfCollisionDamper, SelfCollisionDamperConfig,
+};
 #[cfg(feature = "collision")]
 pub use objectives::{
     BodyRepulsion, BodyRepulsionConfig, Distances, PlatformAvoidance, PlatformAvoidanceConfig,
+    SelfRepulsion, SelfRepulsionConfig,
 };
 pub use objectives::{
     JointLimitAvoidance, JointLimitsConfig, ManipulabilityConfig, ManipulabilityGradient,

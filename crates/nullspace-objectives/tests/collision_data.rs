@@ -4,7 +4,7 @@
 mod support;
 
 use nullspace_kinematics::{Configuration, KinematicModel};
-use nullspace_objectives::{CollisionData, CollisionView, Obstacle};
+use nullspace_objectives::{CollisionData, Obstacle};
 use support::{akasha, collision_model};
 
 #[test]
@@ -22,10 +22,7 @@ fn a_wide_query_filtered_answers_like_a_narrow_one() {
         let config = Configuration::compute(robot.as_ref(), &q, &mut data).unwrap();
         let mut wide = CollisionData::new(&collision, 100.0);
         wide.update(&collision, &config);
-        let view = CollisionView {
-            model: &collision,
-            proximities: wide.proximities(),
-        };
+        let view = wide.view(&collision);
         for within in [0.3, 2.0, 0.5, 100.0, 0.1] {
             let mut narrow = CollisionData::new(&collision, within);
             narrow.update(&collision, &config);

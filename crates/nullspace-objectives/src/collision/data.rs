@@ -1,19 +1,32 @@
 //! The per-controller half: the proximities of one step, filled once by the controller and read
 //! by every objective and limit of that step.
 
-use nalgebra::Matrix6xX;
+use nalgebra::{Isometry3, Matrix6xX};
 use nullspace_kinematics::Configuration;
 
-use super::{CollisionModel, Proximity};
+use super::{CollisionModel, Proximity, SelfProximity};
 
-/// The proximities of the robot's bodies to the obstacles at one configuration, looked up to a
-/// reach fixed when the data is made (the largest distance any of its readers needs).
+/// The proximities of the robot's bodies to the obstacles and to each other (its
+/// self-collision pairs) at one configuration, looked up to a reach fixed when the data is
+/// made (the largest distance any of its readers needs).
 ///
-/// Allocates only when made; [`update`](Self::update) reuses the buffer.
+/// Allocates only when made; [`update`](Self::update) reuses the buffers.
 #[derive(Debug, Clone)]
 pub struct CollisionData {
     reach: f64,
     proximities: Vec<Proximity>,
+    self_proximities: Vec<SelfProximity>,
+    poses: Vec<Option<Isometry3<f64>>>,
+}
+
+/// The smallest distance between two bodies of the robot at one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SelfClearance {
+    /// Signed distance (m); the data's reach when no pair is closer.
+    pub distance: f64,
+    /// The closest pair ([`SelfPairs::pairs`](super::SelfPairs::pairs)), `None` when no pair
+    /// is within the reach.
+    pub pair: Option<usize>,
 }
 
 impl CollisionData {
@@ -22,6 +35,8 @@ impl CollisionData {
         CollisionData {
             reach,
             proximities: Vec::with_capacity(model.pairs()),
+            self_proximities: Vec::with_capacity(model.self_pairs().pairs().len()),
+            poses: vec![None; model.bodies().len()],
         }
     }
 
@@ -30,24 +45,31 @@ impl CollisionData {
         self.reach
     }
 
-    /// Queries every body-obstacle pair at `config` (closer than the reach).
+    /// Queries every body-obstacle and self-collision pair at `config` (closer than the reach).
     pub fn update(&mut self, model: &CollisionModel, config: &Configuration<'_>) {
         model.query(
             config.model(),
             config.data(),
             config.q(),
             self.reach,
+            &mut self.poses,
             &mut self.proximities,
+            &mut self.self_proximities,
         );
     }
 
-    /// The pairs closer than the reach, from the last update.
+    /// The body-obstacle pairs closer than the reach, from the last update.
     pub fn proximities(&self) -> &[Proximity] {
         &self.proximities
     }
 
-    /// Smallest signed distance over every pair of the last update (the reach when none is
-    /// closer); `None` when the model has no pairs.
+    /// The self-collision pairs closer than the reach, from the last update.
+    pub fn self_proximities(&self) -> &[SelfProximity] {
+        &self.self_proximities
+    }
+
+    /// Smallest signed distance over every body-obstacle pair of the last update (the reach
+    /// when none is closer); `None` when the model has no such pairs.
     pub fn clearance(&self, model: &CollisionModel) -> Option<f64> {
         (model.pairs() > 0).then(|| {
             self.proximities
@@ -56,22 +78,62 @@ impl CollisionData {
                 .fold(self.reach, f64::min)
         })
     }
+
+    /// Smallest signed distance over every self-collision pair of the last update, and which
+    /// pair; `None` when the model has no self-collision pairs.
+    pub fn self_clearance(&self, model: &CollisionModel) -> Option<SelfClearance> {
+        if model.self_pairs().pairs().is_empty() {
+            return None;
+        }
+        let start = SelfClearance {
+            distance: self.reach,
+            pair: None,
+        };
+        Some(self.self_proximities.iter().fold(start, |best, p| {
+            if p.distance < best.distance {
+                SelfClearance {
+                    distance: p.distance,
+                    pair: Some(p.pair),
+                }
+            } else {
+                best
+            }
+        }))
+    }
+
+    /// The view objectives and limits read.
+    pub fn view<'a>(&'a self, model: &'a CollisionModel) -> CollisionView<'a> {
+        CollisionView {
+            model,
+            proximities: &self.proximities,
+            self_proximities: &self.self_proximities,
+        }
+    }
 }
 
 /// What an objective or a limit reads of collisions in one step: the model and this step's
-/// proximities.
+/// proximities ([`CollisionData::view`]).
 #[derive(Clone, Copy)]
 pub struct CollisionView<'a> {
     /// The bodies and obstacles.
     pub model: &'a CollisionModel,
-    /// The pairs within the data's reach at this step's configuration.
+    /// The body-obstacle pairs within the data's reach at this step's configuration.
     pub proximities: &'a [Proximity],
+    /// The self-collision pairs within the data's reach at this step's configuration.
+    pub self_proximities: &'a [SelfProximity],
 }
 
 impl<'a> CollisionView<'a> {
-    /// The pairs closer than `within` (which must not exceed the data's reach).
+    /// The body-obstacle pairs closer than `within` (which must not exceed the data's reach).
     pub fn within(&self, within: f64) -> impl Iterator<Item = &'a Proximity> + 'a {
         self.proximities.iter().filter(move |p| p.distance < within)
+    }
+
+    /// The self-collision pairs closer than `within` (which must not exceed the data's reach).
+    pub fn self_within(&self, within: f64) -> impl Iterator<Item = &'a SelfProximity> + 'a {
+        self.self_proximities
+            .iter()
+            .filter(move |p| p.distance < within)
     }
 
     /// [`CollisionModel::approach_rates`] at the configuration of `config`.
@@ -88,6 +150,26 @@ impl<'a> CollisionView<'a> {
             config.q(),
             proximity,
             jacobian,
+            out,
+        );
+    }
+
+    /// [`CollisionModel::self_approach_rates`] at the configuration of `config`.
+    pub fn self_approach_rates(
+        &self,
+        config: &Configuration<'_>,
+        proximity: &SelfProximity,
+        jacobians: &mut [Matrix6xX<f64>; 2],
+        out: impl FnMut(usize, f64),
+    ) {
+        let [ja, jb] = jacobians;
+        self.model.self_approach_rates(
+            config.model(),
+            config.data(),
+            config.q(),
+            proximity,
+            ja,
+            jb,
             out,
         );
     }

@@ -14,11 +14,13 @@ mod config;
 mod data;
 mod hull;
 mod model;
+mod self_pairs;
 
 pub use config::ObstacleConfig;
-pub use data::{CollisionData, CollisionView};
+pub use data::{CollisionData, CollisionView, SelfClearance};
 pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
+pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Vector};

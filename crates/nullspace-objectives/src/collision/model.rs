@@ -7,6 +7,7 @@ use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
 use super::hull::{HullInfo, mesh_hull};
+use super::self_pairs::{SelfPairs, SelfProximity};
 use super::{Obstacle, ObstacleShape, Proximity, to_pose, to_vector, z_to_y};
 use crate::ObjectiveError;
 
@@ -75,6 +76,7 @@ pub struct CollisionModel {
     obstacle_shapes: Vec<SharedShape>,
     /// World bounding spheres of the obstacles (centre, radius).
     obstacle_spheres: Vec<(Vector3<f64>, f64)>,
+    self_pairs: SelfPairs,
     broad_phase: bool,
 }
 
@@ -163,6 +165,7 @@ impl CollisionModel {
             .collect();
         Ok(CollisionModel {
             nv: robot.nv(),
+            self_pairs: SelfPairs::new(robot, &bodies),
             bodies,
             obstacles,
             obstacle_shapes,
@@ -199,6 +202,17 @@ impl CollisionModel {
         self.bodies.len() * self.obstacles.len()
     }
 
+    /// The self-collision pairs (none unless the robot has self-collision on), chosen once
+    /// here: bodies on different links that its rules do not exclude.
+    pub fn self_pairs(&self) -> &SelfPairs {
+        &self.self_pairs
+    }
+
+    /// Whether the model has anything to query: body-obstacle or self-collision pairs.
+    pub fn has_pairs(&self) -> bool {
+        self.pairs() > 0 || !self.self_pairs.pairs().is_empty()
+    }
+
     /// World pose of body `body` at `q` (with `data` computed at `q`); `None` when `model`
     /// exposes no link poses.
     pub fn body_pose(
@@ -212,18 +226,27 @@ impl CollisionModel {
         model.link_pose(data, q, b.link).map(|pose| pose * b.local)
     }
 
-    /// Every body-obstacle pair closer than `within`, from parry, into `out` (cleared first).
+    /// Every body-obstacle pair closer than `within`, from parry, into `out`, and every
+    /// self-collision pair closer than `within` into `self_out` (both cleared first); `poses`
+    /// holds each body's world pose (one entry per body, scratch space).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn query(
         &self,
         model: &dyn KinematicModel,
         data: &KinematicsData,
         q: &[f64],
         within: f64,
+        poses: &mut [Option<Isometry3<f64>>],
         out: &mut Vec<Proximity>,
+        self_out: &mut Vec<SelfProximity>,
     ) {
         out.clear();
+        self_out.clear();
+        for (b, pose) in poses.iter_mut().enumerate() {
+            *pose = self.body_pose(model, data, q, b);
+        }
         for (b, body) in self.bodies.iter().enumerate() {
-            let Some(pose) = self.body_pose(model, data, q, b) else {
+            let Some(pose) = poses[b] else {
                 continue;
             };
             let centre = (pose * body.sphere.0).coords;
@@ -257,6 +280,66 @@ impl CollisionModel {
                     });
                 }
             }
+        }
+        for (pair, p) in self.self_pairs.pairs().iter().enumerate() {
+            let (Some(pose_a), Some(pose_b)) = (poses[p.a], poses[p.b]) else {
+                continue;
+            };
+            let (a, b) = (&self.bodies[p.a], &self.bodies[p.b]);
+            if self.broad_phase
+                && ((pose_a * a.sphere.0) - (pose_b * b.sphere.0)).norm() - a.sphere.1 - b.sphere.1
+                    > within
+            {
+                continue;
+            }
+            let Ok(Some(contact)) = query::contact(
+                &to_pose(&pose_a),
+                a.shape.as_ref(),
+                &to_pose(&pose_b),
+                b.shape.as_ref(),
+                within,
+            ) else {
+                continue;
+            };
+            if contact.dist < within {
+                self_out.push(SelfProximity {
+                    pair,
+                    distance: contact.dist,
+                    point_a: to_vector(contact.point1),
+                    point_b: to_vector(contact.point2),
+                    normal: to_vector(contact.normal1),
+                });
+            }
+        }
+    }
+
+    /// The approach rate of a self-collision proximity: writes `n^T (J_a - J_b)` (one entry
+    /// per input) into `out`, with `J_a`, `J_b` the Jacobians of the two closest points (both
+    /// bodies move), so that the distance changes at `-out . v`. `ja` and `jb` are scratch
+    /// space (6 x nv each).
+    #[allow(clippy::too_many_arguments)]
+    pub fn self_approach_rates(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &SelfProximity,
+        ja: &mut Matrix6xX<f64>,
+        jb: &mut Matrix6xX<f64>,
+        mut out: impl FnMut(usize, f64),
+    ) {
+        let Some(pair) = self.self_pairs.pairs().get(proximity.pair) else {
+            return;
+        };
+        let (a, b) = (&self.bodies[pair.a], &self.bodies[pair.b]);
+        if !model.link_point_jacobian(data, q, a.link, &proximity.point_a, ja)
+            || !model.link_point_jacobian(data, q, b.link, &proximity.point_b, jb)
+        {
+            return;
+        }
+        for i in 0..ja.ncols() {
+            let relative = ja.fixed_view::<3, 1>(0, i) - jb.fixed_view::<3, 1>(0, i);
+            out(i, relative.dot(&proximity.normal));
         }
     }
 

@@ -5,6 +5,8 @@ mod acceleration;
 #[cfg(feature = "collision")]
 mod collision_damper;
 mod position;
+#[cfg(feature = "collision")]
+mod self_damper;
 mod velocity;
 mod wheel_speed;
 
@@ -12,6 +14,8 @@ pub use acceleration::{AccelerationLimit, AccelerationLimitConfig};
 #[cfg(feature = "collision")]
 pub use collision_damper::{CollisionDamper, CollisionDamperConfig};
 pub use position::{PositionLimit, PositionLimitConfig};
+#[cfg(feature = "collision")]
+pub use self_damper::{SelfCollisionDamper, SelfCollisionDamperConfig};
 pub use velocity::VelocityLimit;
 pub use wheel_speed::{WheelSpeedLimit, WheelSpeedLimitConfig};
 
@@ -26,6 +30,8 @@ crate::config::limit_registry! {
     "wheel-speed" => wheel_speed: WheelSpeedLimitConfig,
     #[cfg(feature = "collision")]
     "collision-damper" => collision_damper: CollisionDamperConfig,
+    #[cfg(feature = "collision")]
+    "self-collision-damper" => self_collision_damper: SelfCollisionDamperConfig,
 }
 
 use crate::{ObjectiveError, StepContext};

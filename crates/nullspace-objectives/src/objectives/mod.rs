@@ -7,6 +7,8 @@ mod platform;
 mod posture;
 #[cfg(feature = "collision")]
 mod repulsion;
+#[cfg(feature = "collision")]
+mod self_repulsion;
 
 pub use joint_limits::{JointLimitAvoidance, JointLimitsConfig};
 pub use manipulability::{ManipulabilityConfig, ManipulabilityGradient};
@@ -15,6 +17,8 @@ pub use platform::{PlatformAvoidance, PlatformAvoidanceConfig};
 pub use posture::{Posture, PostureConfig, PostureTarget};
 #[cfg(feature = "collision")]
 pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, Distances};
+#[cfg(feature = "collision")]
+pub use self_repulsion::{SelfRepulsion, SelfRepulsionConfig};
 
 // The registry: one line per objective kind a scenario can name (a kind that needs a feature
 // says so with its `#[cfg]`).
@@ -26,4 +30,6 @@ crate::config::objective_registry! {
     "platform-avoidance" => PlatformAvoidance(PlatformAvoidanceConfig),
     #[cfg(feature = "collision")]
     "body-repulsion" => BodyRepulsion(BodyRepulsionConfig),
+    #[cfg(feature = "collision")]
+    "self-repulsion" => SelfRepulsion(SelfRepulsionConfig),
 }

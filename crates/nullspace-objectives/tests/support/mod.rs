@@ -7,8 +7,8 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, DVector, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use nullspace_kinematics::{Chain, Configuration, Joint, JointKind, KinematicModel, Robot};
 use nullspace_objectives::{
-    BuildContext, CollisionData, CollisionModel, CollisionView, Limit, LimitSpecs, Objective,
-    ObjectiveError, Obstacle, StepContext,
+    BuildContext, CollisionData, CollisionModel, Limit, LimitSpecs, Objective, ObjectiveError,
+    Obstacle, StepContext,
 };
 use proptest::prelude::*;
 
@@ -57,10 +57,7 @@ pub fn with_context<R>(
     let mut proximities = collision.map(|c| CollisionData::new(c, 100.0));
     if let (Some(c), Some(p)) = (collision, proximities.as_mut()) {
         p.update(c, &config);
-        ctx = ctx.with_collision(CollisionView {
-            model: c,
-            proximities: p.proximities(),
-        });
+        ctx = ctx.with_collision(p.view(c));
     }
     f(&ctx)
 }
