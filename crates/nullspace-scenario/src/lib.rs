@@ -219,7 +219,7 @@ impl Scenario {
             spec.max_steps,
         )
         .map_err(|source| ScenarioError::simulation(path, source))?;
-        if let Some(scene) = scene.filter(|s| !s.obstacles().is_empty()) {
+        if let Some(scene) = scene.filter(|s| s.has_pairs()) {
             simulation.monitor_clearance(scene);
         }
         if let Some(spec) = &spec.faults {

@@ -5,6 +5,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use nullspace_control::TrackingController;
+use nullspace_kinematics::KinematicModel;
 use nullspace_objectives::{BuildContext, CollisionModel, ObjectiveError, Obstacle};
 
 use super::Scenario;
@@ -25,7 +26,8 @@ impl Scenario {
         controller: &mut TrackingController,
     ) -> Result<Option<Arc<CollisionModel>>, ScenarioError> {
         let path = self.path.as_path();
-        let scene = if !self.spec.obstacles.is_empty() {
+        // Obstacles, or the robot's own bodies when its manifest turns self-collision on.
+        let scene = if !self.spec.obstacles.is_empty() || self.robot.self_collision().is_some() {
             let model = Arc::new(
                 CollisionModel::new(self.robot.as_ref(), self.obstacles())
                     .map_err(|e| ScenarioError::field(path, "obstacles", e))?,

@@ -26,7 +26,7 @@ pub use faults::{FaultInjector, Faults};
 pub use log::{ExtraColumns, SimulationLog, StepRecord, TaskColumns};
 pub use metrics::{
     Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics, MinMean, Relaxation,
-    TaskMetrics, Timing, real, real_or_null,
+    SelfClearanceStats, TaskMetrics, Timing, real, real_or_null,
 };
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};

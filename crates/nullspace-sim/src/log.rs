@@ -64,6 +64,12 @@ pub struct SimulationLog {
     pub manipulability: Vec<f64>,
     /// Smallest signed distance between robot bodies and obstacles (empty without obstacles).
     pub clearance: Vec<f64>,
+    /// Smallest signed distance between two of the robot's own bodies (empty without
+    /// self-collision pairs), and the pair at it (an index of `self_pairs`; `None` when no
+    /// pair is within the monitor's reach).
+    pub self_clearance: Vec<(f64, Option<u32>)>,
+    /// The self-collision pairs, by the links of their two bodies.
+    pub self_pairs: Vec<[String; 2]>,
     /// Wall time of the control step (kinematics, law, objectives, solver) in microseconds.
     pub solve_us: Vec<f64>,
     /// Whether the closed form answered.
@@ -124,6 +130,9 @@ pub struct StepRecord<'a> {
     pub manipulability: f64,
     /// Clearance to obstacles at `q(k)`, when obstacles are monitored.
     pub clearance: Option<f64>,
+    /// Smallest distance between the robot's own bodies at `q(k)` and the pair at it, when
+    /// self-collision is monitored.
+    pub self_clearance: Option<(f64, Option<u32>)>,
     /// Wall time of the whole control step in microseconds (kinematics, law, objectives,
     /// limits, solver: the `solve_us` column).
     pub step_us: f64,
@@ -145,6 +154,8 @@ impl SimulationLog {
             error: Vec::with_capacity(rows),
             manipulability: Vec::with_capacity(rows),
             clearance: Vec::new(),
+            self_clearance: Vec::new(),
+            self_pairs: Vec::new(),
             solve_us: Vec::with_capacity(rows),
             closed_form: Vec::with_capacity(rows),
             wheels: model.differential_drive().copied(),
@@ -224,6 +235,9 @@ impl SimulationLog {
         self.manipulability.push(record.manipulability);
         if let Some(clearance) = record.clearance {
             self.clearance.push(clearance);
+        }
+        if let Some(clearance) = record.self_clearance {
+            self.self_clearance.push(clearance);
         }
         self.solve_us.push(record.step_us);
         self.closed_form.push(report.closed_form);
@@ -328,7 +342,7 @@ impl SimulationLog {
     /// `closed_form` and `fallback` (0/1), then the kept [`ExtraColumns`] (`applied.*`,
     /// `dropped`, `qm.*`, `hm.*`, `t_plant`) and a stack's `e.<task>.<axis>` at the end, so
     /// that the standard columns keep their places, and last `wheel.left wheel.right` (rad/s)
-    /// for a base with wheels; values in Rust's shortest round-trip form (with an exponent outside
+    /// for a base with wheels, then `self_clearance` with self-collision pairs; values in Rust's shortest round-trip form (with an exponent outside
     /// 1e-7..1e16, so that an extreme value is a short field, not hundreds of digits).
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut header = vec!["t".to_string()];
@@ -368,6 +382,10 @@ impl SimulationLog {
         }
         if self.wheels.is_some() {
             header.extend(["wheel.left", "wheel.right"].map(String::from));
+        }
+        let self_collision = !self.self_clearance.is_empty();
+        if self_collision {
+            header.push("self_clearance".into());
         }
         let width: usize = self.tasks.iter().map(|t| t.axes.len()).sum();
         writeln!(out, "{}", header.join(","))?;
@@ -421,6 +439,9 @@ impl SimulationLog {
                 let (left, right) = self.wheel_speeds(drive, k);
                 put(left);
                 put(right);
+            }
+            if self_collision {
+                put(self.self_clearance[k].0);
             }
             writeln!(out, "{line}")?;
         }

@@ -83,6 +83,17 @@ pub struct Clearance {
     pub min: Option<f64>,
 }
 
+/// Minimum distance between two of the robot's own bodies over the run, and the pair at it
+/// (both `null` without self-collision pairs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SelfClearanceStats {
+    /// Smallest signed distance, metres.
+    #[serde(serialize_with = "real_or_null")]
+    pub min: Option<f64>,
+    /// The links of the two bodies at that distance.
+    pub pair: Option<[String; 2]>,
+}
+
 /// The metrics of one run, serialised as the body of `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
@@ -98,6 +109,8 @@ pub struct Metrics {
     pub manipulability: MinMean,
     /// Clearance to obstacles.
     pub clearance: Clearance,
+    /// Clearance between the robot's own bodies.
+    pub self_clearance: SelfClearanceStats,
     /// Control step wall time in microseconds.
     pub solve_time_us: Timing,
     /// Fraction of steps answered by the closed form.
@@ -228,6 +241,7 @@ impl Metrics {
                 min: (!log.clearance.is_empty())
                     .then(|| log.clearance.iter().copied().fold(f64::INFINITY, f64::min)),
             },
+            self_clearance: self_clearance(log),
             solve_time_us: timing(&log.solve_us),
             closed_form_share: share(&log.closed_form),
             damped_steps: log.damping.iter().filter(|&&d| d > 0.0).count(),
@@ -395,4 +409,18 @@ fn timing(values: &[f64]) -> Timing {
 
 fn share(flags: &[bool]) -> f64 {
     flags.iter().filter(|&&f| f).count() as f64 / flags.len().max(1) as f64
+}
+
+fn self_clearance(log: &SimulationLog) -> SelfClearanceStats {
+    let closest = log
+        .self_clearance
+        .iter()
+        .copied()
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    SelfClearanceStats {
+        min: closest.map(|(d, _)| d),
+        pair: closest
+            .and_then(|(_, pair)| log.self_pairs.get(pair? as usize))
+            .cloned(),
+    }
 }

@@ -4,7 +4,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
-use nullspace_kinematics::{Configuration, KinematicsData};
+use nullspace_kinematics::{Configuration, KinematicModel, KinematicsData};
 use nullspace_objectives::tasks::TaskTarget;
 use nullspace_objectives::{CollisionData, CollisionModel};
 use nullspace_solvers::Manipulability;
@@ -184,7 +184,8 @@ impl Simulation {
         Ok(())
     }
 
-    /// Logs the clearance between the robot bodies and the obstacles of `model` at every step.
+    /// Logs the clearance between the robot bodies and the obstacles of `model`, and between
+    /// the bodies of its self-collision pairs, at every step.
     ///
     /// The monitor has collision data of its own, looking [`CLEARANCE_HORIZON`] out: the
     /// controller's queries look only as far as its objectives and limits need.
@@ -270,6 +271,9 @@ impl Simulation {
             SimulationLog::new(model.as_ref(), kind, period, steps + 1).with_extra(extra, settings);
         if stack {
             log = log.with_tasks(task_columns(&controller));
+        }
+        if let Some((collision, _, _)) = &scene {
+            log.self_pairs = self_pair_names(collision, model.as_ref());
         }
         let mut primary_jacobian = DMatrix::zeros(rows, model.nv());
         let mut plant_time = 0.0;
@@ -357,16 +361,19 @@ impl Simulation {
             };
             // Metrics of the run, not part of the control step: computed outside its timing.
             let manipulability = manipulability.compute(jacobian);
-            let clearance = match scene.as_mut() {
-                None => None,
+            let (clearance, self_clearance) = match scene.as_mut() {
+                None => (None, None),
                 Some((collision, data, monitor)) => {
                     let config = Configuration::compute(model.as_ref(), plant.state(), monitor)?;
                     data.update(collision, &config);
-                    data.clearance(collision)
+                    let own = data.self_clearance(collision);
+                    let own = own.map(|c| (c.distance, c.pair.map(|p| p as u32)));
+                    (data.clearance(collision), own)
                 }
             };
             let record = StepRecord {
                 clearance,
+                self_clearance,
                 t,
                 actual: &actual,
                 desired: &desired_now,
@@ -418,4 +425,18 @@ fn value_from_error(desired: &Isometry3<f64>, error: &Vector6<f64>) -> Isometry3
     let rotation = UnitQuaternion::from_scaled_axis(-Vector3::from(error.fixed_rows::<3>(3)))
         * desired.rotation;
     Isometry3::from_parts(Translation3::from(position), rotation)
+}
+
+/// The self-collision pairs of `collision` by the link names of their two bodies.
+fn self_pair_names(collision: &CollisionModel, model: &dyn KinematicModel) -> Vec<[String; 2]> {
+    let name = |body: usize| {
+        let link = collision.bodies()[body].link;
+        model
+            .link_names()
+            .get(link)
+            .cloned()
+            .unwrap_or_else(|| format!("link {link}"))
+    };
+    let pairs = collision.self_pairs().pairs();
+    pairs.iter().map(|p| [name(p.a), name(p.b)]).collect()
 }

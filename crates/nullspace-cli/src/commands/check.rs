@@ -1,9 +1,11 @@
 //! `nullspace check`: what a robot is: its chain, coordinates, inputs, limits and the collision
-//! bodies that obstacle avoidance sees.
+//! bodies that obstacle avoidance sees, and the self-collision pairs kept.
 
 use std::fmt::Write as _;
 
-use nullspace_kinematics::{JointKind, KinematicModel, Primitive, Robot, ShapeSource};
+use nullspace_kinematics::{
+    JointKind, KinematicModel, PairExclusion, Primitive, Robot, ShapeSource,
+};
 use nullspace_objectives::CollisionModel;
 
 use crate::CliError;
@@ -155,7 +157,46 @@ fn bodies(out: &mut String, robot: &Robot) -> Result<(), CliError> {
     for [link, kind, size, source] in &rows {
         let _ = writeln!(out, "  {link:<w0$} {kind:<w1$} {size:<w2$} {source}");
     }
+    self_pairs(out, robot, &model);
     Ok(())
+}
+
+/// The self-collision pairs kept, and how many each rule excluded.
+fn self_pairs(out: &mut String, robot: &Robot, model: &CollisionModel) {
+    if robot.self_collision().is_none() {
+        let _ = writeln!(
+            out,
+            "self-collision: off ([collision] srdf, self_exclude or self_collision = true in the manifest)"
+        );
+        return;
+    }
+    let pairs = model.self_pairs();
+    let excluded = [
+        (PairExclusion::SameGroup, "on one rigid group"),
+        (PairExclusion::Adjacent, "adjacent"),
+        (PairExclusion::Srdf, "SRDF"),
+        (PairExclusion::Manifest, "manifest"),
+    ]
+    .map(|(reason, label)| format!("{} {label}", pairs.excluded(reason)))
+    .join(", ");
+    let _ = writeln!(
+        out,
+        "self-collision pairs ({} kept; excluded: {excluded}):",
+        pairs.pairs().len()
+    );
+    let link = |body: usize| {
+        let index = model.bodies()[body].link;
+        robot.link_names().get(index).cloned().unwrap_or_default()
+    };
+    let names: Vec<(String, String)> = pairs
+        .pairs()
+        .iter()
+        .map(|p| (link(p.a), link(p.b)))
+        .collect();
+    let width = names.iter().map(|(a, _)| a.len()).max().unwrap_or(0);
+    for (a, b) in &names {
+        let _ = writeln!(out, "  {a:<width$} - {b}");
+    }
 }
 
 /// A hull's vertex count (and what simplification did) and the sides of its bounding box.

@@ -125,6 +125,11 @@ const ROWS: &[Row] = &[
         value: |s| Cell::Real(s.metrics.clearance.min),
     },
     Row {
+        label: "self clearance min",
+        unit: "m",
+        value: |s| Cell::Real(s.metrics.self_clearance.min),
+    },
+    Row {
         label: "collision rows broken",
         unit: "steps",
         value: |s| Cell::Count(s.metrics.row_violation_steps),
@@ -184,6 +189,10 @@ fn filled_rows(summaries: &[(String, &Summary)]) -> Vec<Filled> {
             cells: summaries.iter().map(|(_, s)| (row.value)(s)).collect(),
         })
         .collect();
+    // Self-collision is new and rare: its row only when a run has self-collision pairs.
+    rows.retain(|r| {
+        r.label != "self clearance min" || r.cells.iter().any(|c| !matches!(c, Cell::Real(None)))
+    });
     let Some((_, first)) = summaries.first() else {
         return rows;
     };

@@ -246,6 +246,14 @@ pub fn human_summary(s: &Summary) -> String {
             m.row_violation_steps
         );
     }
+    if let Some(clearance) = m.self_clearance.min {
+        let pair = m
+            .self_clearance
+            .pair
+            .as_ref()
+            .map_or(String::new(), |[a, b]| format!(" ({a} / {b})"));
+        out += &format!("  self clearance   min {clearance:.4} m{pair}\n");
+    }
     if let Some(wheels) = &m.wheel_speed {
         let limit = wheels
             .limit
