@@ -1,0 +1,123 @@
+//! Self-collision through the command line: `check` lists the tiago-like robot's self-collision
+//! pairs (what its SRDF and its tree leave), and on `self_collision.toml` the QP keeps every
+//! pair apart by the safety margin while the closed form alone drives the forearm into the
+//! upper arm; the table stays clear. The self clearance is in summary.json, trajectory.csv and
+//! the printed summary.
+
+mod support;
+
+use std::path::Path;
+
+use support::nullspace;
+
+#[test]
+fn check_lists_the_pairs_the_srdf_and_the_tree_leave() {
+    let out = nullspace(&["check", "robots/tiago-like/robot.toml"]);
+    assert!(
+        out.contains(
+            "self-collision pairs (11 kept; excluded: 1 on one rigid group, 8 adjacent, 16 SRDF, 0 manifest):"
+        ),
+        "{out}"
+    );
+    let listed = |a: &str, b: &str| {
+        out.lines()
+            .any(|l| l.trim_start().starts_with(a) && l.trim_end().ends_with(&format!("- {b}")))
+    };
+    assert!(listed("arm_3_link", "arm_5_link"), "{out}");
+    assert!(listed("torso_lift_link", "arm_7_link"), "{out}");
+    // Adjacent (through the bodiless arm_2_link) and SRDF pairs are not listed.
+    assert!(!listed("arm_1_link", "arm_3_link"), "{out}");
+    assert!(!listed("arm_5_link", "arm_7_link"), "{out}");
+    // A robot without self-collision says so.
+    let akasha = nullspace(&["check", "robots/akasha/robot.toml"]);
+    assert!(akasha.contains("self-collision: off"), "{akasha}");
+}
+
+fn summary(dir: &Path, solver: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join(solver).join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+/// The `self_clearance` column of a run's trajectory.csv.
+fn column(dir: &Path, solver: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(dir.join(solver).join("trajectory.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "self_clearance").unwrap();
+    lines
+        .map(|l| l.split(',').nth(at).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_qp_keeps_every_pair_apart_and_the_closed_form_alone_does_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let table = nullspace(&[
+        "compare",
+        "robots/tiago-like/self_collision.toml",
+        "--out",
+        out,
+        "--no-plots",
+    ]);
+    assert!(table.contains("| self clearance min | m |"), "{table}");
+    let (qp, closed) = (
+        summary(dir.path(), "qp"),
+        summary(dir.path(), "pseudo-inverse"),
+    );
+    let min = |s: &serde_json::Value| s["self_clearance"]["min"].as_f64().unwrap();
+    // The QP holds the 0.02 m safety distance of its damper (to rounding); the closed form
+    // overlaps the forearm and the upper arm.
+    assert!(min(&qp) > 0.02 - 1e-6, "QP self clearance {}", min(&qp));
+    assert!(
+        min(&closed) <= 0.0,
+        "closed form self clearance {}",
+        min(&closed)
+    );
+    assert_eq!(
+        closed["self_clearance"]["pair"],
+        serde_json::json!(["arm_3_link", "arm_5_link"])
+    );
+    assert_eq!(qp["row_violation_steps"], 0);
+    // The table matters (within the dampers' 0.12 m) and stays clear.
+    let table_clearance = qp["clearance"]["min"].as_f64().unwrap();
+    assert!(
+        table_clearance > 0.02 && table_clearance < 0.12,
+        "{table_clearance}"
+    );
+    // The column and the summary agree.
+    for (solver, s) in [("qp", &qp), ("pseudo-inverse", &closed)] {
+        let smallest = column(dir.path(), solver)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert!((smallest - min(s)).abs() < 1e-9, "{solver}: {smallest}");
+    }
+}
+
+#[test]
+fn the_run_summary_prints_the_self_clearance_and_its_pair() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = nullspace(&[
+        "run",
+        "robots/tiago-like/self_collision.toml",
+        "--solver",
+        "qp",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--no-plots",
+    ]);
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("self clearance"))
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(line.contains("(arm_3_link / arm_5_link)"), "{line}");
+    // Without self-collision there is no such line.
+    let akasha = nullspace(&[
+        "run",
+        "robots/akasha/experiment1.toml",
+        "--out",
+        dir.path().join("akasha").to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert!(!akasha.contains("self clearance"), "{akasha}");
+}
