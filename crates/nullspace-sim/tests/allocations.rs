@@ -214,6 +214,58 @@ fn collision_objectives_and_dampers_allocate_nothing_per_step() {
 }
 
 #[test]
+fn self_collision_objective_and_damper_allocate_nothing_per_step() {
+    use nullspace_objectives::{
+        CollisionModel, Distances, Obstacle, ObstacleShape, SelfCollisionDamper, SelfRepulsion,
+    };
+    // The tiago-like robot (mesh hulls, self-collision pairs from its SRDF) over a table: the
+    // self pairs are queried into the same collision data as the obstacle.
+    let robot = Arc::new(
+        Robot::from_manifest(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../robots/tiago-like/robot.toml"
+        ))
+        .unwrap(),
+    );
+    let table = Obstacle {
+        name: "table".into(),
+        shape: ObstacleShape::Box {
+            size: nalgebra::Vector3::new(0.5, 0.8, 0.04),
+        },
+        pose: Isometry3::translation(0.5, 0.0, 0.9),
+    };
+    let collision = Arc::new(CollisionModel::new(robot.as_ref(), vec![table]).unwrap());
+    let model: Arc<dyn KinematicModel> = robot.clone();
+    let task = Task::new(TaskKind::Position, &[0.85]).unwrap();
+    let mut controller =
+        TrackingController::new(model, task, 0.05, Box::new(PseudoInverse::default())).unwrap();
+    controller.set_collision_model(collision.clone()).unwrap();
+    let distances = Distances {
+        influence: 0.12,
+        safety: 0.02,
+    };
+    let repulsion = SelfRepulsion::new(&collision, distances, 0.3).unwrap();
+    controller.add_objective(1.0, Box::new(repulsion)).unwrap();
+    let damper = SelfCollisionDamper::new(&collision, distances, 0.3).unwrap();
+    controller.add_limit(Box::new(damper)).unwrap();
+    // The elbow folded so far that the forearm is near the upper arm.
+    let q = [0.0, 0.0, 0.0, 0.15, 0.0, 0.6, 0.0, 1.6, 0.0, 0.9, 0.0];
+    let target = Isometry3::translation(0.6, 0.0, 1.2);
+    controller.step(&q, None, &target, &target).unwrap();
+    let data = controller.collision_data().unwrap();
+    assert!(!data.self_proximities().is_empty());
+    let count = allocations_during(|| {
+        for _ in 0..100 {
+            controller.step(&q, None, &target, &target).unwrap();
+        }
+    });
+    assert_eq!(
+        count, 0,
+        "{count} allocations in 100 steps with self-collision"
+    );
+}
+
+#[test]
 fn requested_frames_of_a_two_arm_tree_allocate_nothing_per_compute() {
     // PR2: both arms on the torso lift, on an omnidirectional base; every link a frame.
     let doc = UrdfDocument::read(concat!(
