@@ -79,10 +79,10 @@ impl SelfCollision {
         let groups: Vec<Option<usize>> = chain.links.iter().map(|l: &ChainLink| l.joint).collect();
         let mut bodiless = vec![true; chain.joints.len()];
         for shape in shapes {
-            if let Some(Some(j)) = groups.get(shape.link) {
-                if let Some(flag) = bodiless.get_mut(*j) {
-                    *flag = false;
-                }
+            if let Some(Some(j)) = groups.get(shape.link)
+                && let Some(flag) = bodiless.get_mut(*j)
+            {
+                *flag = false;
             }
         }
         SelfCollision {

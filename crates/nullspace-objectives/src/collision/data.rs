@@ -47,6 +47,8 @@ impl CollisionData {
 
     /// Queries every body-obstacle and self-collision pair at `config` (closer than the reach).
     pub fn update(&mut self, model: &CollisionModel, config: &Configuration<'_>) {
+        // Sized for its model when made; another model's bodies get room here (once).
+        self.poses.resize(model.bodies().len(), None);
         model.query(
             config.model(),
             config.data(),
