@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 pub use crate::data::{Configuration, KinematicsData, Limits};
-use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError, SelfCollision};
 
 /// A robot's kinematics: coordinates `q`, inputs `v`, forward kinematics and the Jacobian.
 ///
@@ -49,6 +49,12 @@ pub trait KinematicModel: Send + Sync {
     /// `max_angular_acceleration`); `None` by default. A controller installs them as an
     /// acceleration limit, `|v_i(k) - v_i(k-1)| <= a_i T0`.
     fn acceleration_limits(&self) -> Option<&[f64]> {
+        None
+    }
+
+    /// Which pairs of the model's own links are checked for self-collision; `None` (the
+    /// default) when self-collision is off.
+    fn self_collision(&self) -> Option<&SelfCollision> {
         None
     }
 

@@ -4,7 +4,8 @@ use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 
 use crate::model::{KinematicModel, KinematicsData, Limits};
 use crate::{
-    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, LoadWarning, ShapeSource,
+    BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, LoadWarning,
+    SelfCollision, ShapeSource,
 };
 
 #[cfg(feature = "urdf")]
@@ -55,6 +56,8 @@ pub struct Robot {
     drive: Option<DifferentialDrive>,
     /// Acceleration limits per input, when any is declared.
     acceleration: Option<Vec<f64>>,
+    /// Which pairs of its own links are checked for self-collision, when it is on.
+    self_collision: Option<SelfCollision>,
     /// The names of `chain.links`, for frames by name.
     link_names: Vec<String>,
     /// The tip links, the tool first.
@@ -110,6 +113,7 @@ impl Robot {
             warnings: Vec::new(),
             drive: None,
             acceleration: None,
+            self_collision: None,
         }
     }
 
@@ -282,6 +286,12 @@ impl Robot {
     /// shape's `link` indexes [`Chain::links`]).
     pub fn set_collision_shapes(&mut self, shapes: Vec<CollisionShape>) {
         self.collision = shapes;
+    }
+
+    /// Turns self-collision on with `rules` (built from [`Robot::chain`]) or off (`None`);
+    /// a manifest does it with its `[collision]` `self_collision`, `srdf`, `self_exclude`.
+    pub fn set_self_collision(&mut self, rules: Option<SelfCollision>) {
+        self.self_collision = rules;
     }
 
     /// What the robot was loaded without, said once: mesh collision shapes that could not be

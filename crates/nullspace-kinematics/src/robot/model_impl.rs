@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Matrix6xX, Vector3};
 
 use super::Robot;
 use crate::model::{KinematicModel, KinematicsData, Limits, check_len, check_state};
-use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError};
+use crate::{BaseKind, CollisionShape, DifferentialDrive, KinematicsError, SelfCollision};
 
 impl KinematicModel for Robot {
     fn name(&self) -> &str {
@@ -41,6 +41,10 @@ impl KinematicModel for Robot {
 
     fn acceleration_limits(&self) -> Option<&[f64]> {
         self.acceleration.as_deref()
+    }
+
+    fn self_collision(&self) -> Option<&SelfCollision> {
+        self.self_collision.as_ref()
     }
 
     fn link_names(&self) -> &[String] {
