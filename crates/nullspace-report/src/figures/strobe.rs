@@ -21,6 +21,8 @@ struct Pose {
     lines: Vec<Vec<P3>>,
     joints: Vec<P3>,
     outlines: Vec<Vec<(f64, f64)>>,
+    /// Each collision shape's silhouette points seen along the 3D view.
+    silhouettes: Vec<Vec<P3>>,
     footprint: Option<Vec<P3>>,
 }
 
@@ -37,7 +39,12 @@ fn sample_rows(rows: usize) -> Vec<usize> {
 }
 
 /// The robot at rows `rows` of `log`.
-fn poses(input: &ReportInput<'_>, log: &SimulationLog, rows: &[usize]) -> Vec<Pose> {
+fn poses(
+    input: &ReportInput<'_>,
+    log: &SimulationLog,
+    rows: &[usize],
+    view: &Vector3<f64>,
+) -> Vec<Pose> {
     let model: &dyn KinematicModel = input.model;
     let mut data = model.new_data();
     let shapes = model.collision_shapes();
@@ -56,6 +63,7 @@ fn poses(input: &ReportInput<'_>, log: &SimulationLog, rows: &[usize]) -> Vec<Po
                 .arm
                 .polylines((b.x, b.y, 0.0), (b.x, b.y, b.z), &joints, &tips);
             let mut outlines = Vec::new();
+            let mut silhouettes = Vec::new();
             let mut footprint = None;
             for shape in shapes {
                 let Some(link) = model.link_pose(&data, q, shape.link) else {
@@ -63,6 +71,7 @@ fn poses(input: &ReportInput<'_>, log: &SimulationLog, rows: &[usize]) -> Vec<Po
                 };
                 let solid = Solid::collision(shape, &link);
                 let outline = top_outline(&solid);
+                silhouettes.push(solid.silhouette(view));
                 if shape.source == ShapeSource::Footprint {
                     footprint = Some(outline.iter().map(|p| (p.0, p.1, 0.0)).collect());
                 }
@@ -84,6 +93,7 @@ fn poses(input: &ReportInput<'_>, log: &SimulationLog, rows: &[usize]) -> Vec<Po
                 lines,
                 joints,
                 outlines,
+                silhouettes,
                 footprint,
             })
         })
@@ -120,7 +130,7 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
         ..Default::default()
     };
     let mut space = Plot3d {
-        title: "3D view: tool paths and the robot every few steps (same scale on every axis)"
+        title: "3D view: tool paths, the robot every few steps and its collision shapes at the end (same scale on every axis)"
             .into(),
         halos: true,
         ..Default::default()
@@ -145,7 +155,7 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
         let color = run_color(r);
         let log = run.log;
         let rows = sample_rows(log.rows());
-        let poses = poses(input, log, &rows);
+        let poses = poses(input, log, &rows, &view);
         let n = poses.len().max(2) as f64 - 1.0;
         let robot = tagged(
             &format!("robot every {} s", seconds(every)),
@@ -161,6 +171,7 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
                 lines: pose.lines.iter().map(flat).collect(),
                 joints: pose.joints.iter().map(|p| (p.0, p.1)).collect(),
                 outlines: pose.outlines.clone(),
+                shaded: Vec::new(),
                 color: Some(color),
                 opacity,
             });
@@ -169,6 +180,13 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
                 lines: pose.lines.clone(),
                 joints: pose.joints.clone(),
                 outlines: pose.footprint.iter().cloned().collect(),
+                // The last pose's solids only: shaded at every sample, a still base piles
+                // them into one blot.
+                shaded: if i + 1 == poses.len() {
+                    pose.silhouettes.clone()
+                } else {
+                    Vec::new()
+                },
                 color: Some(color),
                 opacity,
             });

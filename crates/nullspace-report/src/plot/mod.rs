@@ -42,6 +42,9 @@ pub struct Sketch<P> {
     pub joints: Vec<P>,
     /// Closed outlines (collision shapes seen from above), drawn thin.
     pub outlines: Vec<Vec<P>>,
+    /// Points whose convex hull, as drawn, is a collision shape's silhouette: filled lightly
+    /// in the sketch's colour (the robot's solids in a 3D view).
+    pub shaded: Vec<Vec<P>>,
     /// Colour index into the palette; `None` for grey.
     pub color: Option<usize>,
     /// Opacity in `0..=1` (earlier samples fainter).

@@ -261,6 +261,12 @@ pub(super) fn draw_3d<DB: DrawingBackend>(
     for sketch in &plot.sketches {
         let rgb = sketch.color.map(color).unwrap_or(GREY);
         let alpha = sketch.opacity.clamp(0.05, 1.0);
+        for solid in &sketch.shaded {
+            chart.draw_series(std::iter::once(Polygon::new(
+                convex_hull(&line(solid.clone())),
+                rgb.mix(alpha * 0.22).filled(),
+            )))?;
+        }
         for outline in &sketch.outlines {
             chart.draw_series(std::iter::once(PathElement::new(
                 line(outline.clone()),
