@@ -103,6 +103,14 @@ pub enum ObjectiveError {
         /// The mesh file.
         path: std::path::PathBuf,
     },
+    /// A mesh obstacle has no points (or none with volume) to build a collision hull from.
+    #[error("obstacle `{obstacle}`: mesh {} has no points to build a collision hull from", path.display())]
+    InvalidObstacleMesh {
+        /// The obstacle.
+        obstacle: String,
+        /// The mesh file.
+        path: std::path::PathBuf,
+    },
     /// An objective needs something the robot does not have (a mobile base, a footprint).
     #[error("objective `{objective}`: {message}")]
     Unsupported {

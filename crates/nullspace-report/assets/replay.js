@@ -92,6 +92,13 @@
   data.obstacles.forEach((o) => {
     const g = geometry(o);
     if (!g) return;
+    if (g.isPoints) {
+      // A flat mesh obstacle's vertices as dots.
+      const dots = new THREE.Points(g, new THREE.PointsMaterial({ color: 0x555555, size: 0.02 }));
+      place(dots, o.pose, 0);
+      scene.add(dots);
+      return;
+    }
     const mesh = new THREE.Mesh(g, new THREE.MeshLambertMaterial({ color: 0x8c8c8c, transparent: true, opacity: 0.45, depthWrite: false }));
     mesh.add(new THREE.LineSegments(new THREE.EdgesGeometry(g, 30), new THREE.LineBasicMaterial({ color: 0x555555 })));
     place(mesh, o.pose, 0);

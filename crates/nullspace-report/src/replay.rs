@@ -8,7 +8,7 @@
 //! embedded as one JSON document with lengths rounded to 0.1 mm.
 
 use nalgebra::Isometry3;
-use nullspace_kinematics::{KinematicModel, Primitive, ShapeSource};
+use nullspace_kinematics::{KinematicModel, MeshPoints, Primitive, ShapeSource};
 use nullspace_objectives::{Obstacle, ObstacleShape};
 use serde_json::{Value, json};
 
@@ -77,12 +77,7 @@ const MESH_POINTS: usize = 600;
 fn primitive(primitive: &Primitive) -> Value {
     match *primitive {
         Primitive::Box { size } => json!({"kind": "box", "size": [size.x, size.y, size.z]}),
-        Primitive::Mesh(ref mesh) => {
-            let points = mesh.points();
-            let stride = points.len().div_ceil(MESH_POINTS).max(1);
-            let kept = points.iter().step_by(stride).map(|p| (p.x, p.y, p.z));
-            json!({"kind": "hull", "points": flat(kept)})
-        }
+        Primitive::Mesh(ref mesh) => hull(mesh),
         Primitive::Cylinder { radius, length } => {
             json!({"kind": "cylinder", "radius": radius, "length": length})
         }
@@ -93,8 +88,18 @@ fn primitive(primitive: &Primitive) -> Value {
     }
 }
 
+/// A mesh as (some of) its vertices, of which the page draws the convex hull.
+fn hull(mesh: &MeshPoints) -> Value {
+    let points = mesh.points();
+    let stride = points.len().div_ceil(MESH_POINTS).max(1);
+    let kept = points.iter().step_by(stride).map(|p| (p.x, p.y, p.z));
+    json!({"kind": "hull", "points": flat(kept)})
+}
+
+/// An obstacle; a mesh as its hull's points in the obstacle's frame (drawn grey like the rest).
 fn obstacle(obstacle: &Obstacle) -> Value {
     let mut shape = match obstacle.shape {
+        ObstacleShape::Mesh(ref mesh) => hull(mesh),
         ObstacleShape::Sphere { radius } => json!({"kind": "sphere", "radius": radius}),
         ObstacleShape::Box { size } => json!({"kind": "box", "size": [size.x, size.y, size.z]}),
         ObstacleShape::Cylinder { radius, height } => {

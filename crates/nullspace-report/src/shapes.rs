@@ -32,6 +32,9 @@ impl Solid {
     /// An obstacle in its true shape.
     pub(crate) fn obstacle(obstacle: &Obstacle) -> Self {
         let form = match obstacle.shape {
+            ObstacleShape::Mesh(ref mesh) => Form::Hull {
+                points: mesh.points().to_vec(),
+            },
             ObstacleShape::Sphere { radius } => Form::Ball { radius },
             ObstacleShape::Box { size } => Form::Cuboid { half: size / 2.0 },
             ObstacleShape::Cylinder { radius, height } => Form::Cylinder {

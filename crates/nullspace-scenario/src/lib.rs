@@ -59,6 +59,8 @@ pub struct Scenario {
     pub plant: PlantKind,
     /// Solver kind.
     pub solver: SolverKind,
+    /// The obstacles, their mesh files read.
+    obstacles: Vec<nullspace_objectives::Obstacle>,
 }
 
 /// The solvers a scenario can name.
@@ -172,6 +174,7 @@ impl Scenario {
             spec.tip_link.as_deref(),
         )?);
         let q0 = initial_state(path, &spec, robot.as_ref())?;
+        let obstacles = objectives::read_obstacles(path, &spec.obstacles)?;
         Ok(Scenario {
             path: path.to_path_buf(),
             name,
@@ -180,6 +183,7 @@ impl Scenario {
             q0,
             plant,
             solver,
+            obstacles,
         })
     }
 

@@ -6,17 +6,20 @@ use std::sync::Arc;
 
 use nullspace_control::TrackingController;
 use nullspace_kinematics::KinematicModel;
-use nullspace_objectives::{BuildContext, CollisionModel, ObjectiveError, Obstacle};
+use nullspace_kinematics::{MeshPoints, MeshProblem};
+use nullspace_objectives::{
+    BuildContext, CollisionModel, ObjectiveError, Obstacle, ObstacleConfig,
+};
 
 use super::Scenario;
 use super::values::{constant, finite};
 use crate::ScenarioError;
 
 impl Scenario {
-    /// The obstacles of the scenario, as objectives see them.
+    /// The obstacles of the scenario, as objectives see them (mesh files were read by
+    /// [`Scenario::load`]).
     pub fn obstacles(&self) -> Vec<Obstacle> {
-        let entries = self.spec.obstacles.iter().enumerate();
-        entries.map(|(i, config)| config.obstacle(i)).collect()
+        self.obstacles.clone()
     }
 
     /// Adds every objective and every `[limits.<kind>]` limit to `controller`; returns the
@@ -67,6 +70,53 @@ impl Scenario {
         }
         Ok(scene)
     }
+}
+
+/// The obstacles of `entries`, a `mesh` entry's file read relative to the folder of the
+/// scenario at `path`; an error names `obstacles[i].file` (or `.scale`) and the mesh path.
+pub(super) fn read_obstacles(
+    path: &Path,
+    entries: &[ObstacleConfig],
+) -> Result<Vec<Obstacle>, ScenarioError> {
+    let folder = path.parent().unwrap_or_else(|| Path::new("."));
+    let read = |index: usize, file: &Path, scale: [f64; 3]| {
+        let mesh_path = folder.join(file);
+        let field = |key: &str| format!("obstacles[{index}].{key}");
+        if !mesh_path.is_file() {
+            return Err(ScenarioError::field(
+                path,
+                field("file"),
+                format!("no such mesh file {}", mesh_path.display()),
+            ));
+        }
+        let mesh = MeshPoints::read(&mesh_path, scale).map_err(|problem| {
+            let key = if matches!(problem, MeshProblem::InvalidScale { .. }) {
+                "scale"
+            } else {
+                "file"
+            };
+            ScenarioError::field(
+                path,
+                field(key),
+                format!("mesh {}: {problem}", mesh_path.display()),
+            )
+        })?;
+        Ok(mesh)
+    };
+    let obstacles: Vec<Obstacle> = entries
+        .iter()
+        .enumerate()
+        .map(|(i, config)| config.obstacle(i, |file, scale| read(i, file, scale)))
+        .collect::<Result<_, _>>()?;
+    // A mesh without volume or points is caught here, naming the entry, not at the first run.
+    for (i, obstacle) in obstacles.iter().enumerate() {
+        if entries[i].mesh_file().is_some() {
+            obstacle
+                .check()
+                .map_err(|e| ScenarioError::field(path, format!("obstacles[{i}].file"), e))?;
+        }
+    }
+    Ok(obstacles)
 }
 
 /// An objective's or limit's build error, on `entry` (`objectives[2]`, `limits.position`) or

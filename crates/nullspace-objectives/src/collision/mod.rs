@@ -23,12 +23,13 @@ pub use model::{Body, CollisionModel};
 pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nullspace_kinematics::MeshPoints;
 use parry3d_f64::math::{Pose, Vector};
 
 use crate::ObjectiveError;
 
 /// The shape of an obstacle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum ObstacleShape {
     /// A sphere.
     Sphere {
@@ -47,6 +48,10 @@ pub enum ObstacleShape {
         /// Height (m).
         height: f64,
     },
+    /// The convex hull of a mesh's points (in the obstacle's frame, already scaled), built as a
+    /// robot mesh's is ([`HullInfo`]: capped by [`MeshPoints::max_hull_vertices`], flat meshes
+    /// thickened).
+    Mesh(MeshPoints),
 }
 
 /// A static obstacle: a shape at a world pose.
@@ -76,6 +81,21 @@ impl Obstacle {
         }
     }
 
+    /// Checks the obstacle as [`CollisionModel::new`] does (finite pose, positive sizes) and,
+    /// for a mesh, builds its collision hull and returns what it took.
+    pub fn check(&self) -> Result<Option<HullInfo>, ObjectiveError> {
+        self.validate()?;
+        match &self.shape {
+            ObstacleShape::Mesh(mesh) => hull::mesh_hull(mesh)
+                .map(|(_, info)| Some(info))
+                .ok_or_else(|| ObjectiveError::InvalidObstacleMesh {
+                    obstacle: self.name.clone(),
+                    path: mesh.path().to_path_buf(),
+                }),
+            _ => Ok(None),
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ObjectiveError> {
         let invalid = |field: &str, value: f64| ObjectiveError::InvalidObstacle {
             obstacle: self.name.clone(),
@@ -96,6 +116,17 @@ impl Obstacle {
             ObstacleShape::Box { size } => &[("size", size.x), ("size", size.y), ("size", size.z)],
             ObstacleShape::Cylinder { radius, height } => {
                 &[("radius", *radius), ("height", *height)]
+            }
+            ObstacleShape::Mesh(mesh) => {
+                if let Some(p) = mesh
+                    .points()
+                    .iter()
+                    .flat_map(|p| p.iter())
+                    .find(|x| !x.is_finite())
+                {
+                    return Err(invalid("mesh point", *p));
+                }
+                &[]
             }
         };
         match sizes.iter().find(|(_, v)| !(*v > 0.0 && v.is_finite())) {

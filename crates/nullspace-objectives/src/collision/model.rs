@@ -74,6 +74,8 @@ pub struct CollisionModel {
     bodies: Vec<Body>,
     obstacles: Vec<Obstacle>,
     obstacle_shapes: Vec<SharedShape>,
+    /// For a mesh obstacle, its collision hull.
+    obstacle_hulls: Vec<Option<HullInfo>>,
     /// World bounding spheres of the obstacles (centre, radius).
     obstacle_spheres: Vec<(Vector3<f64>, f64)>,
     self_pairs: SelfPairs,
@@ -84,7 +86,8 @@ impl CollisionModel {
     /// The collision model of `robot`'s collision shapes and `obstacles`.
     ///
     /// A mesh shape becomes the convex hull of its points (simplified when the mesh asks,
-    /// see [`HullInfo`]); a mesh without points is an [`ObjectiveError::InvalidMesh`].
+    /// see [`HullInfo`]); a mesh without points is an [`ObjectiveError::InvalidMesh`] (on a
+    /// link) or an [`ObjectiveError::InvalidObstacleMesh`] (an obstacle's).
     pub fn new(
         robot: &dyn KinematicModel,
         obstacles: Vec<Obstacle>,
@@ -133,18 +136,30 @@ impl CollisionModel {
         for obstacle in &obstacles {
             obstacle.validate()?;
         }
-        let obstacle_shapes = obstacles
-            .iter()
-            .map(|o| match o.shape {
-                ObstacleShape::Sphere { radius } => SharedShape::ball(radius),
-                ObstacleShape::Box { size } => {
-                    SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0)
-                }
+        let mut obstacle_shapes = Vec::with_capacity(obstacles.len());
+        let mut obstacle_hulls = Vec::with_capacity(obstacles.len());
+        for o in &obstacles {
+            let (shape, hull) = match &o.shape {
+                ObstacleShape::Sphere { radius } => (SharedShape::ball(*radius), None),
+                ObstacleShape::Box { size } => (
+                    SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
+                    None,
+                ),
                 ObstacleShape::Cylinder { radius, height } => {
-                    SharedShape::cylinder(height / 2.0, radius)
+                    (SharedShape::cylinder(height / 2.0, *radius), None)
                 }
-            })
-            .collect();
+                ObstacleShape::Mesh(mesh) => {
+                    let (shape, info) =
+                        mesh_hull(mesh).ok_or_else(|| ObjectiveError::InvalidObstacleMesh {
+                            obstacle: o.name.clone(),
+                            path: mesh.path().to_path_buf(),
+                        })?;
+                    (shape, Some(info))
+                }
+            };
+            obstacle_shapes.push(shape);
+            obstacle_hulls.push(hull);
+        }
         let obstacles: Vec<Obstacle> = obstacles
             .into_iter()
             .map(|mut o| {
@@ -169,6 +184,7 @@ impl CollisionModel {
             bodies,
             obstacles,
             obstacle_shapes,
+            obstacle_hulls,
             obstacle_spheres,
             broad_phase: true,
         })
@@ -195,6 +211,12 @@ impl CollisionModel {
     /// The obstacles.
     pub fn obstacles(&self) -> &[Obstacle] {
         &self.obstacles
+    }
+
+    /// For mesh obstacle `index` ([`CollisionModel::obstacles`]), its collision hull; `None`
+    /// for the other shapes (and out of range).
+    pub fn obstacle_hull(&self, index: usize) -> Option<&HullInfo> {
+        self.obstacle_hulls.get(index).and_then(Option::as_ref)
     }
 
     /// Number of body-obstacle pairs.
