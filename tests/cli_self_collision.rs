@@ -1,14 +1,15 @@
 //! Self-collision through the command line: `check` lists the tiago-like robot's self-collision
 //! pairs (what its SRDF and its tree leave), and on `self_collision.toml` the QP keeps every
 //! pair apart by the safety margin while the closed form alone drives the forearm into the
-//! upper arm; the table stays clear. The self clearance is in summary.json, trajectory.csv and
+//! upper arm; the table stays clear. A crate (a mesh obstacle) on the table: the closed form
+//! runs into its hull, the QP keeps it at the safety distance. The self clearance is in summary.json, trajectory.csv and
 //! the printed summary.
 
 mod support;
 
 use std::path::Path;
 
-use support::nullspace;
+use support::{ROOT, nullspace};
 
 #[test]
 fn check_lists_the_pairs_the_srdf_and_the_tree_leave() {
@@ -79,11 +80,12 @@ fn the_qp_keeps_every_pair_apart_and_the_closed_form_alone_does_not() {
         serde_json::json!(["arm_3_link", "arm_5_link"])
     );
     assert_eq!(qp["row_violation_steps"], 0);
-    // The table matters (within the dampers' 0.12 m) and stays clear.
-    let table_clearance = qp["clearance"]["min"].as_f64().unwrap();
+    // The obstacles (the table and the crate) matter (within the dampers' 0.12 m) and the QP
+    // keeps them beyond the 0.02 m safety distance.
+    let obstacle_clearance = qp["clearance"]["min"].as_f64().unwrap();
     assert!(
-        table_clearance > 0.02 && table_clearance < 0.12,
-        "{table_clearance}"
+        obstacle_clearance > 0.02 - 1e-6 && obstacle_clearance < 0.12,
+        "{obstacle_clearance}"
     );
     // The column and the summary agree.
     for (solver, s) in [("qp", &qp), ("pseudo-inverse", &closed)] {
@@ -92,6 +94,60 @@ fn the_qp_keeps_every_pair_apart_and_the_closed_form_alone_does_not() {
             .fold(f64::INFINITY, f64::min);
         assert!((smallest - min(s)).abs() < 1e-9, "{solver}: {smallest}");
     }
+}
+
+/// `self_collision.toml` without its crate (the mesh obstacle), as a scenario in `dir`.
+fn without_the_crate(dir: &Path) -> std::path::PathBuf {
+    let text =
+        std::fs::read_to_string(Path::new(ROOT).join("robots/tiago-like/self_collision.toml"))
+            .unwrap();
+    let start = text.find("# A crate on the table").unwrap();
+    let end = text[start..].find("[[objectives]]").unwrap() + start;
+    let robot =
+        std::fs::canonicalize(Path::new(ROOT).join("robots/tiago-like/robot.toml")).unwrap();
+    let text = format!("{}{}", &text[..start], &text[end..]).replace(
+        "robot = \"robot.toml\"",
+        &format!("robot = {:?}", robot.to_str().unwrap()),
+    );
+    assert!(!text.contains("kind = \"mesh\""));
+    let path = dir.join("no_crate.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn the_mesh_crate_comes_within_reach_and_only_the_qp_keeps_it_clear() {
+    let dir = tempfile::tempdir().unwrap();
+    let clearance = |scenario: &str, out: &Path| {
+        nullspace(&[
+            "compare",
+            scenario,
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        let min = |solver| summary(out, solver)["clearance"]["min"].as_f64().unwrap();
+        (min("pseudo-inverse"), min("qp"))
+    };
+    let (closed, qp) = clearance(
+        "robots/tiago-like/self_collision.toml",
+        &dir.path().join("with"),
+    );
+    let plain = without_the_crate(dir.path());
+    let (closed_table, qp_table) = clearance(plain.to_str().unwrap(), &dir.path().join("without"));
+    // The table alone stays beyond the safety distance for both solvers.
+    assert!(
+        closed_table > 0.02 && qp_table > 0.02,
+        "{closed_table} {qp_table}"
+    );
+    // With the crate, the closed form (its body repulsion an objective, no damper) runs the arm
+    // into the crate's hull; the QP's collision damper holds its 0.02 m safety distance, nearer
+    // than the table alone came: the crate is what it avoids.
+    assert!(closed < 0.0, "closed form clearance {closed}");
+    assert!(
+        qp > 0.02 - 1e-6 && qp < qp_table,
+        "QP clearance {qp}, table alone {qp_table}"
+    );
 }
 
 #[test]

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the collision meshes of robots/tiago-like: simple solids of our own, in each format
 real URDFs ship (binary and ASCII STL, Wavefront OBJ, COLLADA), so that loading all of them is
-exercised. Run it from anywhere; it writes next to itself and is deterministic:
+exercised; and crate.stl, a mesh obstacle of self_collision.toml. Run it from anywhere; it writes next to itself and is deterministic:
 
     python3 robots/tiago-like/meshes/make_meshes.py
 
@@ -173,6 +173,11 @@ def main():
     gripper += box(-0.02, -0.05, 0.06, 0.02, -0.03, 0.14)
     gripper += box(-0.02, 0.03, 0.06, 0.02, 0.05, 0.14)
     write_binary_stl("gripper.stl", gripper)
+    # Not a robot part: the crate obstacle of self_collision.toml (ASCII STL), 0.24 m square
+    # with 0.04 m chamfers on its vertical edges, 0.2 m tall, its origin at the bottom's centre.
+    c, h = 0.12, 0.04
+    crate = [(-c + h, -c), (c - h, -c), (c, -c + h), (c, c - h), (c - h, c), (-c + h, c), (-c, c - h), (-c, -c + h)]
+    write_ascii_stl("crate.stl", prism(crate, 0.0, 0.2))
 
 
 if __name__ == "__main__":
