@@ -1,7 +1,8 @@
 //! Mesh collision bodies are convex hulls: against parry's exact distance to the triangle mesh
 //! (`TriMesh`), equal for a convex mesh and never farther for a non-convex one; a simplified
 //! hull still contains the mesh, within the dilation it reports; flat and degenerate point
-//! clouds still give a body; and the broad phase changes no proximity.
+//! clouds still give a body; and the broad phase changes no proximity. Mesh obstacles
+//! (`obstacles.rs`) are the same hulls, checked the same way.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use nullspace_kinematics::{
@@ -14,12 +15,18 @@ use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::TriMesh;
 use proptest::prelude::*;
 
+mod obstacles;
 mod shapes;
 
 use shapes::{U_BOXES, octagonal_prism, u_shape};
 
 /// A fixed robot whose one link carries `mesh` at `origin`.
 fn robot_with(mesh: MeshPoints, origin: Isometry3<f64>) -> Robot {
+    robot_with_shape(Primitive::Mesh(mesh), origin)
+}
+
+/// A fixed robot whose one link (turning about z at the origin) carries `primitive` at `origin`.
+fn robot_with_shape(primitive: Primitive, origin: Isometry3<f64>) -> Robot {
     let chain = Chain {
         joints: vec![Joint {
             name: "j".into(),
@@ -51,7 +58,7 @@ fn robot_with(mesh: MeshPoints, origin: Isometry3<f64>) -> Robot {
     robot.set_collision_shapes(vec![CollisionShape {
         link: 1,
         origin,
-        primitive: Primitive::Mesh(mesh),
+        primitive,
         source: ShapeSource::Urdf,
     }]);
     robot
@@ -315,12 +322,16 @@ fn the_broad_phase_changes_no_proximity() {
             let r = 0.1 + 0.05 * i as f64;
             Obstacle {
                 name: format!("o{i}"),
-                shape: if i % 2 == 0 {
-                    ObstacleShape::Sphere { radius: 0.05 }
-                } else {
-                    ObstacleShape::Box {
+                shape: match i % 3 {
+                    0 => ObstacleShape::Sphere { radius: 0.05 },
+                    1 => ObstacleShape::Box {
                         size: Vector3::new(0.1, 0.2, 0.05),
-                    }
+                    },
+                    // A mesh obstacle: its bounding sphere is the hull's.
+                    _ => ObstacleShape::Mesh(MeshPoints::new(
+                        points(&octagonal_prism().0),
+                        "prism.stl",
+                    )),
                 },
                 pose: Isometry3::translation(r * a.cos(), r * a.sin(), 0.1),
             }
