@@ -90,16 +90,15 @@ pub(super) fn read_obstacles(
             ));
         }
         let mesh = MeshPoints::read(&mesh_path, scale).map_err(|problem| {
-            let key = if matches!(problem, MeshProblem::InvalidScale { .. }) {
-                "scale"
-            } else {
-                "file"
-            };
-            ScenarioError::field(
-                path,
-                field(key),
-                format!("mesh {}: {problem}", mesh_path.display()),
-            )
+            // Every problem but the scale's names the mesh file already.
+            match problem {
+                MeshProblem::InvalidScale { .. } => ScenarioError::field(
+                    path,
+                    field("scale"),
+                    format!("mesh {}: {problem}", mesh_path.display()),
+                ),
+                _ => ScenarioError::field(path, field("file"), problem),
+            }
         })?;
         Ok(mesh)
     };
