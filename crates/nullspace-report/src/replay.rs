@@ -259,6 +259,31 @@ mod tests {
     }
 
     #[test]
+    fn a_mesh_obstacle_is_sent_as_hull_points_with_its_pose() {
+        let points = vec![
+            nalgebra::Point3::new(0.0, 0.0, 0.0),
+            nalgebra::Point3::new(0.25, 0.0, 0.0),
+            nalgebra::Point3::new(0.0, 0.5, 0.0),
+            nalgebra::Point3::new(0.0, 0.0, 0.125),
+        ];
+        let crate_ = Obstacle {
+            name: "crate".into(),
+            shape: ObstacleShape::Mesh(nullspace_kinematics::MeshPoints::new(points, "c.stl")),
+            pose: Isometry3::translation(1.0, 2.0, 0.5),
+        };
+        let shape = obstacle(&crate_);
+        assert_eq!(shape["kind"], "hull");
+        assert_eq!(shape["name"], "crate");
+        assert_eq!(
+            shape["points"],
+            json!([
+                0.0, 0.0, 0.0, 0.25, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.125
+            ])
+        );
+        assert_eq!(shape["pose"], json!([1.0, 2.0, 0.5, 0.0, 0.0, 0.0, 1.0]));
+    }
+
+    #[test]
     fn numbers_are_rounded_and_json_stays_inside_its_script() {
         assert_eq!(round(0.123_456_7).to_string(), "0.1235");
         assert_eq!(round(-0.000_01).to_string(), "0.0");

@@ -281,6 +281,31 @@ mod tests {
     }
 
     #[test]
+    fn a_mesh_obstacle_is_its_hull_at_its_pose() {
+        // A unit square's corners at two heights, and a point inside; turned a quarter about z.
+        let mut points: Vec<Point3<f64>> = corners(Vector3::repeat(0.5)).to_vec();
+        points.push(Point3::new(0.1, 0.1, 0.0));
+        let crate_ = Obstacle {
+            name: "crate".into(),
+            shape: ObstacleShape::Mesh(nullspace_kinematics::MeshPoints::new(points, "c.stl")),
+            pose: Isometry3::from_parts(
+                Translation3::new(2.0, 1.0, 0.5),
+                UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_4),
+            ),
+        };
+        let outline = top_outline(&Solid::obstacle(&crate_));
+        assert_eq!(outline.len(), 4, "{outline:?}");
+        assert!((area(&outline) - 1.0).abs() < 1e-12);
+        let half_diagonal = 0.5 * 2f64.sqrt();
+        assert!(
+            outline
+                .iter()
+                .any(|p| (p.0 - (2.0 + half_diagonal)).abs() < 1e-12 && (p.1 - 1.0).abs() < 1e-12),
+            "{outline:?}"
+        );
+    }
+
+    #[test]
     fn a_lying_capsule_is_a_stadium_from_above() {
         let shape =
             CollisionShape::capsule_between(0, Vector3::zeros(), Vector3::new(0.4, 0.0, 0.0), 0.05);

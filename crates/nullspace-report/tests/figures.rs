@@ -188,6 +188,47 @@ fn joint_figures_are_grids_in_the_joints_units() {
 }
 
 #[test]
+fn the_clearance_panel_draws_the_self_clearance_when_a_run_has_it() {
+    let robot = tiago_like();
+    let mut logs = [log_of(&robot, 0.0), log_of(&robot, 0.3)];
+    for log in &mut logs {
+        log.clearance = (0..41).map(|k| 0.2 - 0.003 * k as f64).collect();
+    }
+    let panel = |logs: &[SimulationLog]| {
+        let figures = figures(&robot, logs);
+        let find = figures
+            .iter()
+            .find(|f| f.name == "manipulability_clearance");
+        texts(&find.unwrap().svg)
+    };
+    // Obstacles only: one line per run, no self clearance.
+    let plain = panel(&logs);
+    assert!(
+        plain.contains(&"Clearance to obstacles".to_string()),
+        "{plain:?}"
+    );
+    assert!(
+        !plain.iter().any(|t| t.contains("self clearance")),
+        "{plain:?}"
+    );
+    for log in &mut logs {
+        log.self_clearance = (0..41)
+            .map(|k| (0.05 - 0.001 * k as f64, Some(0)))
+            .collect();
+        log.self_pairs = vec![["arm_3_link".into(), "arm_5_link".into()]];
+    }
+    let both = panel(&logs);
+    for label in [
+        "clearance (qp)",
+        "self clearance (pseudo-inverse)",
+        "self clearance (qp)",
+        "Clearance to obstacles and self clearance",
+    ] {
+        assert!(both.contains(&label.to_string()), "{label}: {both:?}");
+    }
+}
+
+#[test]
 fn no_tick_reads_negative_zero_and_tiny_errors_are_scientific() {
     let robot = tiago_like();
     let logs = [log_of(&robot, 0.0)];

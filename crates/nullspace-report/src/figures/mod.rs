@@ -147,6 +147,15 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
                 runs,
             ));
         }
+        // The self clearance (between the robot's own bodies), in colours after the runs'.
+        if run.log.self_clearance.len() == run.log.rows() && run.log.rows() > 0 {
+            clearance.series.push(labelled(
+                time_series(run.log, r, runs + r, |k| run.log.self_clearance[k].0),
+                "self clearance",
+                run.label,
+                runs,
+            ));
+        }
         timing.series.push(labelled(
             time_series(run.log, r, r, |k| run.log.solve_us[k]),
             "step",
@@ -156,6 +165,16 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
     }
     let mut panels = vec![Panel::Flat(manipulability)];
     if !clearance.series.is_empty() {
+        let has_self = input
+            .runs
+            .iter()
+            .any(|run| !run.log.self_clearance.is_empty());
+        let has_obstacles = input.runs.iter().any(|run| !run.log.clearance.is_empty());
+        clearance.title = match (has_obstacles, has_self) {
+            (true, true) => "Clearance to obstacles and self clearance".into(),
+            (false, true) => "Self clearance".into(),
+            _ => clearance.title,
+        };
         clearance.limits.push((0.0, "contact".into()));
         panels.push(Panel::Flat(clearance));
     }
