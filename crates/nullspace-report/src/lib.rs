@@ -83,6 +83,9 @@ pub struct ReportInput<'a> {
     pub table: (Vec<String>, Vec<Vec<String>>),
     /// The scenario file's text.
     pub scenario: String,
+    /// The self-collision damper's safety distance (m), drawn with the self clearance when
+    /// the runs have one; `None` draws none.
+    pub self_safety_distance: Option<f64>,
 }
 
 /// A rendered figure.

@@ -115,6 +115,7 @@ fn input<'a>(
             .collect(),
         table: (Vec::new(), Vec::new()),
         scenario: String::new(),
+        self_safety_distance: Some(0.02),
     }
 }
 
@@ -207,10 +208,7 @@ fn the_clearance_panel_draws_the_self_clearance_when_a_run_has_it() {
         plain.contains(&"Clearance to obstacles".to_string()),
         "{plain:?}"
     );
-    assert!(
-        !plain.iter().any(|t| t.contains("self clearance")),
-        "{plain:?}"
-    );
+    assert!(!plain.iter().any(|t| t.contains("self")), "{plain:?}");
     for log in &mut logs {
         log.self_clearance = (0..41)
             .map(|k| (0.05 - 0.001 * k as f64, Some(0)))
@@ -222,6 +220,7 @@ fn the_clearance_panel_draws_the_self_clearance_when_a_run_has_it() {
         "clearance (qp)",
         "self clearance (pseudo-inverse)",
         "self clearance (qp)",
+        "self safety distance 0.02 m",
         "Clearance to obstacles and self clearance",
     ] {
         assert!(both.contains(&label.to_string()), "{label}: {both:?}");

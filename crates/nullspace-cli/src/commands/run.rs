@@ -41,6 +41,8 @@ pub struct RunResult {
     pub obstacles: Vec<Obstacle>,
     /// The scenario file's text after overrides are noted.
     pub scenario_text: String,
+    /// The safety distance of `[limits.self-collision-damper]`, when the scenario has one.
+    pub self_safety_distance: Option<f64>,
 }
 
 /// Runs a scenario in memory.
@@ -80,6 +82,12 @@ pub fn result(
         robot: scenario.robot.clone(),
         obstacles: scenario.obstacles(),
         scenario_text,
+        self_safety_distance: scenario
+            .spec
+            .limits
+            .self_collision_damper
+            .as_ref()
+            .map(|config| config.0.safety_distance),
     }
 }
 

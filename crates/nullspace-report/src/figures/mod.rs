@@ -176,6 +176,11 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             _ => clearance.title,
         };
         clearance.limits.push((0.0, "contact".into()));
+        if let Some(d) = input.self_safety_distance.filter(|_| has_self) {
+            clearance
+                .limits
+                .push((d, format!("self safety distance {d} m")));
+        }
         panels.push(Panel::Flat(clearance));
     }
     figures.push(FigureSpec {
