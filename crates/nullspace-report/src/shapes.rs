@@ -32,6 +32,9 @@ impl Solid {
     /// An obstacle in its true shape.
     pub(crate) fn obstacle(obstacle: &Obstacle) -> Self {
         let form = match obstacle.shape {
+            ObstacleShape::Mesh(ref mesh) => Form::Hull {
+                points: mesh.points().to_vec(),
+            },
             ObstacleShape::Sphere { radius } => Form::Ball { radius },
             ObstacleShape::Box { size } => Form::Cuboid { half: size / 2.0 },
             ObstacleShape::Cylinder { radius, height } => Form::Cylinder {
@@ -275,6 +278,31 @@ mod tests {
             pose: Isometry3::translation(2.0, 0.35, 1.05),
         };
         assert!((area(&top_outline(&Solid::obstacle(&lamp))) - disc).abs() < 0.01 * disc);
+    }
+
+    #[test]
+    fn a_mesh_obstacle_is_its_hull_at_its_pose() {
+        // A unit square's corners at two heights, and a point inside; turned a quarter about z.
+        let mut points: Vec<Point3<f64>> = corners(Vector3::repeat(0.5)).to_vec();
+        points.push(Point3::new(0.1, 0.1, 0.0));
+        let crate_ = Obstacle {
+            name: "crate".into(),
+            shape: ObstacleShape::Mesh(nullspace_kinematics::MeshPoints::new(points, "c.stl")),
+            pose: Isometry3::from_parts(
+                Translation3::new(2.0, 1.0, 0.5),
+                UnitQuaternion::from_euler_angles(0.0, 0.0, std::f64::consts::FRAC_PI_4),
+            ),
+        };
+        let outline = top_outline(&Solid::obstacle(&crate_));
+        assert_eq!(outline.len(), 4, "{outline:?}");
+        assert!((area(&outline) - 1.0).abs() < 1e-12);
+        let half_diagonal = 0.5 * 2f64.sqrt();
+        assert!(
+            outline
+                .iter()
+                .any(|p| (p.0 - (2.0 + half_diagonal)).abs() < 1e-12 && (p.1 - 1.0).abs() < 1e-12),
+            "{outline:?}"
+        );
     }
 
     #[test]
