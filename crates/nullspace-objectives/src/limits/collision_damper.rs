@@ -85,14 +85,7 @@ impl CollisionDamper {
         gain: f64,
     ) -> Result<Self, ObjectiveError> {
         distances.validate("collision constraint")?;
-        if !(gain > 0.0 && gain.is_finite()) {
-            return Err(ObjectiveError::InvalidParameter {
-                objective: "collision constraint".into(),
-                field: "gain".into(),
-                value: gain,
-                expected: "it must be positive and finite",
-            });
-        }
+        Distances::validate_damper_gain("collision constraint", gain)?;
         Ok(CollisionDamper {
             pairs: model.pairs(),
             obstacles: model.obstacles().len(),
@@ -130,8 +123,7 @@ impl Limit for CollisionDamper {
             collision.approach_rates(ctx.config(), p, &mut self.jacobian, |i, rate| {
                 g[(row, i)] = rate
             });
-            h[row] = self.gain * (p.distance - self.distances.safety)
-                / (self.distances.influence - self.distances.safety);
+            h[row] = self.distances.damper_bound(p.distance, self.gain);
         }
         Ok(())
     }

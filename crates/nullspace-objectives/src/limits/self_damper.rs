@@ -67,14 +67,7 @@ impl SelfCollisionDamper {
         gain: f64,
     ) -> Result<Self, ObjectiveError> {
         distances.validate("self-collision constraint")?;
-        if !(gain > 0.0 && gain.is_finite()) {
-            return Err(ObjectiveError::InvalidParameter {
-                objective: "self-collision constraint".into(),
-                field: "gain".into(),
-                value: gain,
-                expected: "it must be positive and finite",
-            });
-        }
+        Distances::validate_damper_gain("self-collision constraint", gain)?;
         let nv = model.nv();
         Ok(SelfCollisionDamper {
             pairs: model.self_pairs().pairs().len(),
@@ -115,8 +108,7 @@ impl Limit for SelfCollisionDamper {
             collision.self_approach_rates(ctx.config(), p, &mut self.jacobians, |i, rate| {
                 g[(row, i)] = rate
             });
-            h[row] = self.gain * (p.distance - self.distances.safety)
-                / (self.distances.influence - self.distances.safety);
+            h[row] = self.distances.damper_bound(p.distance, self.gain);
         }
         Ok(())
     }

@@ -29,6 +29,26 @@ impl Distances {
         }
     }
 
+    /// The velocity damper's bound on the approach rate, `xi (d - d_s) / (d_i - d_s)`: `xi` at
+    /// the influence distance, 0 at the safety distance, negative (move apart) inside it.
+    pub fn damper_bound(&self, distance: f64, xi: f64) -> f64 {
+        xi * (distance - self.safety) / (self.influence - self.safety)
+    }
+
+    /// Checks a damper's approach-speed gain `xi`: positive and finite, naming `objective`.
+    pub fn validate_damper_gain(objective: &str, xi: f64) -> Result<(), ObjectiveError> {
+        if xi > 0.0 && xi.is_finite() {
+            Ok(())
+        } else {
+            Err(ObjectiveError::InvalidParameter {
+                objective: objective.into(),
+                field: "gain".into(),
+                value: xi,
+                expected: "it must be positive and finite",
+            })
+        }
+    }
+
     /// `((d_i - d) / (d_i - d_s))^2` for `d < d_i`, 0 beyond: 1 at the safety distance,
     /// growing inside it, with zero slope where the obstacle stops being felt.
     pub fn strength(&self, distance: f64) -> f64 {
