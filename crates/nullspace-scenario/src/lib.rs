@@ -22,8 +22,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nullspace_control::ControlError;
+use nullspace_control::TrackingController;
 use nullspace_kinematics::{KinematicModel, Robot};
-use nullspace_sim::{PlantKind, SimError, Simulation, TargetFrame, step_count};
+use nullspace_sim::{PlantKind, SimError, Simulation, TargetFrame, Trajectory, step_count};
 use nullspace_solvers::{ClarabelQp, PseudoInverse, RedundancySolver, SolverError};
 
 mod error;
@@ -32,6 +33,7 @@ mod objectives;
 pub mod overrides;
 mod run;
 mod spec;
+pub mod sweep;
 mod tasks;
 mod trajectory;
 mod values;
@@ -61,6 +63,17 @@ pub struct Scenario {
     pub solver: SolverKind,
     /// The obstacles, their mesh files read.
     obstacles: Vec<nullspace_objectives::Obstacle>,
+    /// Where the tasks' targets come from.
+    targets: Targets,
+}
+
+/// Where a scenario's tasks take their targets from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Targets {
+    /// From the trajectories of the file (`[task.trajectory]`, `[tasks.trajectory]`).
+    Trajectories,
+    /// From the program, at every step: the tasks have no trajectories.
+    PerStep,
 }
 
 /// The solvers a scenario can name.
@@ -109,22 +122,27 @@ impl Scenario {
         for assignment in sets {
             overrides::apply(&mut table, assignment)?;
         }
-        let spec: ScenarioFile = serde_path_to_error::deserialize(toml::Value::Table(table))
-            .map_err(|e| {
-                let field = e.path().to_string();
-                // toml repeats the path on a second line; the first line says it all.
-                let message = e.inner().to_string();
-                let message = message.lines().next().unwrap_or_default().to_string();
-                ScenarioError::field(
-                    path,
-                    if field == "." {
-                        "(top level)".to_string()
-                    } else {
-                        field
-                    },
-                    message,
-                )
-            })?;
+        let spec = spec_from_value(path, toml::Value::Table(table))?;
+        let folder = path.parent().unwrap_or_else(|| Path::new("."));
+        let robot_path = folder.join(&spec.robot);
+        let robot = Arc::new(nullspace_kinematics::load_robot(
+            &robot_path,
+            spec.base_link.as_deref(),
+            spec.tip_link.as_deref(),
+        )?);
+        Self::from_parts(path, spec, robot, Targets::Trajectories)
+    }
+
+    /// A scenario from its contents and a robot already loaded, checked as [`Scenario::load`]
+    /// checks a file; `path` names it in errors (and is the folder of its mesh obstacles). With
+    /// [`Targets::PerStep`] its tasks take no trajectories: the program that drives the
+    /// controller gives every target ([`Scenario::assemble`]), as the Python bindings do.
+    pub fn from_parts(
+        path: &Path,
+        spec: ScenarioFile,
+        robot: Arc<Robot>,
+        targets: Targets,
+    ) -> Result<Self, ScenarioError> {
         if spec.collision.is_some() {
             return Err(ScenarioError::field(
                 path,
@@ -166,13 +184,6 @@ impl Scenario {
                 ),
             )
         })?;
-        let folder = path.parent().unwrap_or_else(|| Path::new("."));
-        let robot_path = folder.join(&spec.robot);
-        let robot = Arc::new(nullspace_kinematics::load_robot(
-            &robot_path,
-            spec.base_link.as_deref(),
-            spec.tip_link.as_deref(),
-        )?);
         let q0 = initial_state(path, &spec, robot.as_ref())?;
         let obstacles = objectives::read_obstacles(path, &spec.obstacles)?;
         Ok(Scenario {
@@ -184,11 +195,50 @@ impl Scenario {
             plant,
             solver,
             obstacles,
+            targets,
         })
     }
 
     /// Builds the simulation this scenario describes.
     pub fn simulation(&self) -> Result<Simulation, ScenarioError> {
+        let path = self.path.as_path();
+        let spec = &self.spec;
+        let Assembled {
+            controller,
+            trajectories,
+            frames,
+            collision,
+        } = self.assemble()?;
+        let model: Arc<dyn KinematicModel> = self.robot.clone();
+        let mut simulation = Simulation::with_tasks(
+            controller,
+            trajectories,
+            self.plant,
+            spec.actuator,
+            &self.q0,
+            spec.duration,
+            spec.max_steps,
+        )
+        .map_err(|source| ScenarioError::simulation(path, source))?;
+        simulation
+            .set_target_frames(frames)
+            .map_err(|source| ScenarioError::simulation(path, source))?;
+        if let Some(scene) = collision.filter(|s| s.has_pairs()) {
+            simulation.monitor_clearance(scene);
+        }
+        if let Some(spec) = &spec.faults {
+            let faults = faults::faults(path, spec, model.as_ref(), self.spec.period)?;
+            simulation
+                .inject_faults(faults)
+                .map_err(|e| faults::field_error(path, e))?;
+        }
+        Ok(simulation)
+    }
+
+    /// The controller this scenario describes (solver, fallback, input weights, tasks,
+    /// objectives, obstacles and limits), each task's trajectory and its frame: what
+    /// [`Scenario::simulation`] runs, for a program that drives another plant.
+    pub fn assemble(&self) -> Result<Assembled, ScenarioError> {
         let path = self.path.as_path();
         let spec = &self.spec;
         let model: Arc<dyn KinematicModel> = self.robot.clone();
@@ -211,31 +261,14 @@ impl Scenario {
                     _ => ScenarioError::field(path, "input_weights", &e),
                 })?;
         }
-        let scene = self.add_objectives(&mut controller)?;
-        let actuator = spec.actuator;
-        let mut simulation = Simulation::with_tasks(
+        let collision = self.add_objectives(&mut controller)?;
+        let frames = self.target_frames()?;
+        Ok(Assembled {
             controller,
             trajectories,
-            self.plant,
-            actuator,
-            &self.q0,
-            spec.duration,
-            spec.max_steps,
-        )
-        .map_err(|source| ScenarioError::simulation(path, source))?;
-        simulation
-            .set_target_frames(self.target_frames()?)
-            .map_err(|source| ScenarioError::simulation(path, source))?;
-        if let Some(scene) = scene.filter(|s| s.has_pairs()) {
-            simulation.monitor_clearance(scene);
-        }
-        if let Some(spec) = &spec.faults {
-            let faults = faults::faults(path, spec, model.as_ref(), self.spec.period)?;
-            simulation
-                .inject_faults(faults)
-                .map_err(|e| faults::field_error(path, e))?;
-        }
-        Ok(simulation)
+            frames,
+            collision,
+        })
     }
 
     /// The frame of each task's trajectory, in the order of the tasks. A base task cannot
@@ -262,7 +295,13 @@ impl Scenario {
                 let kind = task.task.config_kind();
                 let problem = if frame == TargetFrame::World {
                     None
-                } else if task.trajectory.is_none() {
+                } else if self.targets == Targets::PerStep && frame == TargetFrame::Odometry {
+                    Some(
+                        "a controller's targets come with each step: give them in the world, \
+                         or in the base link with `base`"
+                            .to_string(),
+                    )
+                } else if task.trajectory.is_none() && self.targets == Targets::Trajectories {
                     Some(format!("a `{kind}` task has no trajectory to place"))
                 } else if kind == "relative_pose" {
                     Some(format!(
@@ -320,6 +359,38 @@ impl Scenario {
     fn fallback(&self) -> PseudoInverse {
         PseudoInverse::with_damping(self.spec.pseudo_inverse)
     }
+}
+
+/// What [`Scenario::assemble`] builds.
+pub struct Assembled {
+    /// The controller, with its objectives and limits.
+    pub controller: TrackingController,
+    /// One trajectory per task, in the order of the tasks (`None` for a task whose targets are
+    /// in its config, and for every task of a [`Targets::PerStep`] scenario).
+    pub trajectories: Vec<Option<Box<dyn Trajectory>>>,
+    /// The frame each task's trajectory is written in.
+    pub frames: Vec<TargetFrame>,
+    /// The collision scene, when the scenario has obstacles or the robot self-collision.
+    pub collision: Option<Arc<nullspace_objectives::CollisionModel>>,
+}
+
+/// Scenario contents from a TOML (or JSON) value, an error naming `path` and the field.
+pub fn spec_from_value(path: &Path, value: toml::Value) -> Result<ScenarioFile, ScenarioError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let field = e.path().to_string();
+        // toml repeats the path on a second line; the first line says it all.
+        let message = e.inner().to_string();
+        let message = message.lines().next().unwrap_or_default().to_string();
+        ScenarioError::field(
+            path,
+            if field == "." {
+                "(top level)".to_string()
+            } else {
+                field
+            },
+            message,
+        )
+    })
 }
 
 /// Whether `name` can be an output folder's name under `out/`: one plain path component.

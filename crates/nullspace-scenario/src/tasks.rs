@@ -11,7 +11,7 @@ use nullspace_sim::{TargetFrame, Trajectory};
 use nullspace_solvers::RedundancySolver;
 
 use super::values::{constant, finite};
-use super::{Scenario, TaskWeight};
+use super::{Scenario, StackTaskSpec, Targets, TaskWeight};
 use crate::ScenarioError;
 
 /// A controller and one trajectory per task (in the order given; `None` for a task whose
@@ -99,36 +99,18 @@ impl Scenario {
                 }
             };
             let axes = config.trajectory_axes();
-            trajectories.push(match (&entry.trajectory, axes.is_empty()) {
-                (Some(_), true) => {
+            if self.targets == Targets::PerStep {
+                if entry.trajectory.is_some() {
                     return Err(ScenarioError::field(
                         path,
                         format!("{field}.trajectory"),
-                        format!(
-                            "a `{}` task takes no trajectory (its targets are in its entry)",
-                            task.kind()
-                        ),
+                        "a controller takes its targets with each step; remove the trajectory",
                     ));
                 }
-                (None, false) => {
-                    return Err(ScenarioError::field(
-                        path,
-                        format!("{field}.trajectory"),
-                        format!(
-                            "missing: a `{}` task follows {}",
-                            task.kind(),
-                            axes.join(", ")
-                        ),
-                    ));
-                }
-                (None, true) => None,
-                (Some(spec), false) => Some(self.trajectory(
-                    spec,
-                    &format!("{field}.trajectory"),
-                    entry.task.config_kind(),
-                    axes,
-                )?),
-            });
+                trajectories.push(None);
+            } else {
+                trajectories.push(self.entry_trajectory(entry, &field, axes, task.kind())?);
+            }
             entries.push(
                 StackEntry::new(task, entry.priority)
                     .weighted(weight)
@@ -144,6 +126,41 @@ impl Scenario {
             _ => ScenarioError::field(path, "period", e),
         })?;
         Ok((controller, trajectories))
+    }
+
+    /// The trajectory of `[[tasks]]` entry `field`, which kinds with trajectory axes need and
+    /// the others refuse.
+    fn entry_trajectory(
+        &self,
+        entry: &StackTaskSpec,
+        field: &str,
+        axes: &[&'static str],
+        kind: &str,
+    ) -> Result<Option<Box<dyn Trajectory>>, ScenarioError> {
+        let path = self.path.as_path();
+        Ok(match (&entry.trajectory, axes.is_empty()) {
+            (Some(_), true) => {
+                return Err(ScenarioError::field(
+                    path,
+                    format!("{field}.trajectory"),
+                    format!("a `{kind}` task takes no trajectory (its targets are in its entry)"),
+                ));
+            }
+            (None, false) => {
+                return Err(ScenarioError::field(
+                    path,
+                    format!("{field}.trajectory"),
+                    format!("missing: a `{kind}` task follows {}", axes.join(", ")),
+                ));
+            }
+            (None, true) => None,
+            (Some(spec), false) => Some(self.trajectory(
+                spec,
+                &format!("{field}.trajectory"),
+                entry.task.config_kind(),
+                axes,
+            )?),
+        })
     }
 }
 

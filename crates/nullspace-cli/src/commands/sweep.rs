@@ -18,7 +18,17 @@ use crate::{CliError, output};
 
 mod table;
 
-pub use table::{COLUMNS, Column, csv, markdown};
+pub use nullspace_scenario::sweep::{
+    Axis, COLUMNS, Column, GridError, csv, folder, parse_axis, points, split_values,
+};
+pub use table::markdown;
+
+fn grid_error(e: GridError) -> CliError {
+    CliError::Option {
+        option: "--grid",
+        message: e.0,
+    }
+}
 
 /// Options of `nullspace sweep`.
 #[derive(Debug, Clone, Default)]
@@ -37,86 +47,6 @@ pub struct SweepOptions {
     pub plots: bool,
 }
 
-/// One key of the grid and its values, as written (TOML, or a bare string).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Axis {
-    /// A `--set` field path, such as `task.gains`.
-    pub key: String,
-    /// Its values.
-    pub values: Vec<String>,
-}
-
-fn grid_error(message: String) -> CliError {
-    CliError::Option {
-        option: "--grid",
-        message,
-    }
-}
-
-/// Splits a list of values at `;`, and at `,` outside brackets, braces and quotes: so
-/// `[0.8,0.8];[0.9,0.9]` and `[0.8,0.8],[0.9,0.9]` are both two values.
-pub fn split_values(text: &str) -> Vec<String> {
-    let (mut values, mut current) = (Vec::new(), String::new());
-    let (mut depth, mut quote) = (0i32, None);
-    for c in text.chars() {
-        match (quote, c) {
-            (Some(q), _) if c == q => quote = None,
-            (Some(_), _) => {}
-            (None, '"' | '\'') => quote = Some(c),
-            (None, '[' | '{') => depth += 1,
-            (None, ']' | '}') => depth -= 1,
-            (None, ';') => {
-                values.push(std::mem::take(&mut current));
-                continue;
-            }
-            (None, ',') if depth <= 0 => {
-                values.push(std::mem::take(&mut current));
-                continue;
-            }
-            _ => {}
-        }
-        current.push(c);
-    }
-    values.push(current);
-    values.into_iter().map(|v| v.trim().to_string()).collect()
-}
-
-/// Parses one `--grid KEY=V1;V2;...`.
-pub fn parse_axis(text: &str) -> Result<Axis, CliError> {
-    let (key, values) = text.split_once('=').ok_or_else(|| {
-        grid_error(format!(
-            "`{text}`: expected KEY=V1;V2;..., e.g. --grid \"task.gains=[0.8];[0.9]\""
-        ))
-    })?;
-    let key = key.trim().to_string();
-    if key.is_empty() || key.split('.').any(str::is_empty) {
-        return Err(grid_error(format!("`{key}` is not a dotted field path")));
-    }
-    let values = split_values(values);
-    if let Some(i) = values.iter().position(String::is_empty) {
-        return Err(grid_error(format!("`{key}`: value {} is empty", i + 1)));
-    }
-    Ok(Axis { key, values })
-}
-
-/// Every point of the grid: one value index per axis, the first axis varying slowest.
-pub fn points(axes: &[Axis]) -> Vec<Vec<usize>> {
-    let mut points = vec![Vec::new()];
-    for axis in axes {
-        points = points
-            .into_iter()
-            .flat_map(|p| {
-                (0..axis.values.len()).map(move |i| {
-                    let mut p = p.clone();
-                    p.push(i);
-                    p
-                })
-            })
-            .collect();
-    }
-    points
-}
-
 /// One point's result: its grid values, its summary and its files (under `point-NNN/`).
 pub struct Point {
     /// The grid values, one per axis.
@@ -124,12 +54,6 @@ pub struct Point {
     /// The run's summary.
     pub summary: Summary,
     files: Vec<(PathBuf, Vec<u8>)>,
-}
-
-/// The name of point `index`'s folder among `count` points.
-pub fn folder(index: usize, count: usize) -> String {
-    let width = count.saturating_sub(1).to_string().len().max(3);
-    format!("point-{index:0width$}")
 }
 
 fn run_point(
@@ -143,12 +67,7 @@ fn run_point(
         .zip(point)
         .map(|(a, &i)| a.values[i].clone())
         .collect();
-    let mut sets = options.sets.clone();
-    sets.extend(
-        axes.iter()
-            .zip(&values)
-            .map(|(a, v)| format!("{}={v}", a.key)),
-    );
+    let sets = nullspace_scenario::sweep::assignments(&options.sets, axes, point);
     let scenario = Scenario::load(&options.scenario, &sets)?;
     crate::warnings::print(&scenario.robot);
     let (summary, log) = scenario.run(|_, _| {})?;
@@ -175,22 +94,7 @@ fn run_point(
 
 /// `nullspace sweep`: run every point, write the folder, print where and how fast.
 pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
-    if options.grid.is_empty() {
-        return Err(grid_error(
-            "give at least one --grid KEY=V1;V2;... (e.g. --grid \"task.gains=[0.8];[0.9]\")"
-                .into(),
-        ));
-    }
-    let axes = options
-        .grid
-        .iter()
-        .map(|g| parse_axis(g))
-        .collect::<Result<Vec<_>, _>>()?;
-    for (i, axis) in axes.iter().enumerate() {
-        if axes[..i].iter().any(|a| a.key == axis.key) {
-            return Err(grid_error(format!("`{}` is given twice", axis.key)));
-        }
-    }
+    let axes = nullspace_scenario::sweep::parse_grid(&options.grid).map_err(grid_error)?;
     let jobs = match options.jobs {
         Some(0) => {
             return Err(CliError::Option {
@@ -247,7 +151,11 @@ pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{name}-sweep")));
     let steps: usize = done.iter().map(|p| p.summary.steps + 1).sum();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    files.push(("sweep.csv".into(), csv(&axes, &done).into_bytes()));
+    let table = csv(
+        &axes,
+        done.iter().map(|p| (p.values.as_slice(), &p.summary)),
+    );
+    files.push(("sweep.csv".into(), table.into_bytes()));
     let md = markdown(&options.scenario, &axes, &done);
     files.push(("sweep.md".into(), md.into_bytes()));
     let figure = table::figure(&name, &axes, &done)?;
@@ -274,34 +182,4 @@ pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
         steps as f64 / elapsed / jobs as f64,
         dir.display()
     ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn values_split_at_semicolons_and_at_commas_outside_brackets() {
-        let two = ["[0.8,0.8]", "[0.9,0.9]"].map(String::from).to_vec();
-        assert_eq!(split_values("[0.8,0.8];[0.9,0.9]"), two);
-        assert_eq!(split_values("[0.8,0.8], [0.9,0.9]"), two);
-        assert_eq!(split_values("0.1,0.2;0.3"), ["0.1", "0.2", "0.3"]);
-        assert_eq!(split_values(r#""a,b";{ q2 = 1.0, q3 = 2.0 }"#).len(), 2);
-        let axis = parse_axis("objectives.0.weight=0.5;1").unwrap();
-        assert_eq!(axis.key, "objectives.0.weight");
-        assert!(parse_axis("period").is_err());
-        assert!(parse_axis("period=0.1;;0.2").is_err());
-        assert!(parse_axis("a..b=1").is_err());
-    }
-
-    #[test]
-    fn points_vary_the_first_key_slowest_and_folders_sort() {
-        let axes = [parse_axis("a=1;2").unwrap(), parse_axis("b=1;2;3").unwrap()];
-        let grid = points(&axes);
-        assert_eq!(grid.len(), 6);
-        assert_eq!(grid[1], [0, 1]);
-        assert_eq!(grid[3], [1, 0]);
-        assert_eq!(folder(7, 1000), "point-007");
-        assert_eq!(folder(7, 1001), "point-0007");
-    }
 }

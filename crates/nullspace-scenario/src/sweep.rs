@@ -1,0 +1,263 @@
+//! Sweeps: a grid of `--set` overrides, its points, and the table of their runs
+//! (`sweep.csv`). `nullspace sweep` runs the points on threads, the Python package on a Dask
+//! cluster; both build the same table from these functions.
+
+use crate::Summary;
+
+/// One key of the grid and its values, as written (TOML, or a bare string).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Axis {
+    /// A `--set` field path, such as `task.gains`.
+    pub key: String,
+    /// Its values.
+    pub values: Vec<String>,
+}
+
+/// Why a grid cannot be swept (the command line reports it as an error of `--grid`).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct GridError(pub String);
+
+fn grid_error(message: String) -> GridError {
+    GridError(message)
+}
+
+/// Splits a list of values at `;`, and at `,` outside brackets, braces and quotes: so
+/// `[0.8,0.8];[0.9,0.9]` and `[0.8,0.8],[0.9,0.9]` are both two values.
+pub fn split_values(text: &str) -> Vec<String> {
+    let (mut values, mut current) = (Vec::new(), String::new());
+    let (mut depth, mut quote) = (0i32, None);
+    for c in text.chars() {
+        match (quote, c) {
+            (Some(q), _) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '[' | '{') => depth += 1,
+            (None, ']' | '}') => depth -= 1,
+            (None, ';') => {
+                values.push(std::mem::take(&mut current));
+                continue;
+            }
+            (None, ',') if depth <= 0 => {
+                values.push(std::mem::take(&mut current));
+                continue;
+            }
+            _ => {}
+        }
+        current.push(c);
+    }
+    values.push(current);
+    values.into_iter().map(|v| v.trim().to_string()).collect()
+}
+
+/// Parses one `--grid KEY=V1;V2;...`.
+pub fn parse_axis(text: &str) -> Result<Axis, GridError> {
+    let (key, values) = text.split_once('=').ok_or_else(|| {
+        grid_error(format!(
+            "`{text}`: expected KEY=V1;V2;..., e.g. --grid \"task.gains=[0.8];[0.9]\""
+        ))
+    })?;
+    let key = key.trim().to_string();
+    if key.is_empty() || key.split('.').any(str::is_empty) {
+        return Err(grid_error(format!("`{key}` is not a dotted field path")));
+    }
+    let values = split_values(values);
+    if let Some(i) = values.iter().position(String::is_empty) {
+        return Err(grid_error(format!("`{key}`: value {} is empty", i + 1)));
+    }
+    Ok(Axis { key, values })
+}
+
+/// Every point of the grid: one value index per axis, the first axis varying slowest.
+pub fn points(axes: &[Axis]) -> Vec<Vec<usize>> {
+    let mut points = vec![Vec::new()];
+    for axis in axes {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                (0..axis.values.len()).map(move |i| {
+                    let mut p = p.clone();
+                    p.push(i);
+                    p
+                })
+            })
+            .collect();
+    }
+    points
+}
+
+/// Every key of a grid (`KEY=V1;V2;...` each), refused when empty or when a key repeats.
+pub fn parse_grid(grid: &[String]) -> Result<Vec<Axis>, GridError> {
+    if grid.is_empty() {
+        return Err(grid_error(
+            "give at least one --grid KEY=V1;V2;... (e.g. --grid \"task.gains=[0.8];[0.9]\")"
+                .into(),
+        ));
+    }
+    let axes = grid
+        .iter()
+        .map(|g| parse_axis(g))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (i, axis) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|a| a.key == axis.key) {
+            return Err(grid_error(format!("`{}` is given twice", axis.key)));
+        }
+    }
+    Ok(axes)
+}
+
+/// The `--set` assignments of point `point` (one value index per axis), after `sets`.
+pub fn assignments(sets: &[String], axes: &[Axis], point: &[usize]) -> Vec<String> {
+    let mut all = sets.to_vec();
+    all.extend(
+        axes.iter()
+            .zip(point)
+            .map(|(a, &i)| format!("{}={}", a.key, a.values[i])),
+    );
+    all
+}
+
+/// The name of point `index`'s folder among `count` points.
+pub fn folder(index: usize, count: usize) -> String {
+    let width = count.saturating_sub(1).to_string().len().max(3);
+    format!("point-{index:0width$}")
+}
+
+/// A metric column: its CSV name, its Markdown header and its value (`None`: not defined,
+/// such as the error after settling of a run shorter than the settling time).
+pub struct Column {
+    /// Name in `sweep.csv`.
+    pub name: &'static str,
+    /// Header in `sweep.md`.
+    pub header: &'static str,
+    /// The value of a run.
+    pub value: fn(&Summary) -> Option<f64>,
+    /// Whether it is a wall-clock timing (differs between runs, and with `--jobs`).
+    pub timing: bool,
+}
+
+/// The metric columns, after `point`, `folder` and the grid keys.
+pub const COLUMNS: &[Column] = &[
+    Column {
+        name: "tracking_error_max",
+        header: "error max (m)",
+        value: |s| Some(s.metrics.tracking_error.max),
+        timing: false,
+    },
+    Column {
+        name: "tracking_error_rms",
+        header: "error rms (m)",
+        value: |s| Some(s.metrics.tracking_error.rms),
+        timing: false,
+    },
+    Column {
+        name: "tracking_error_final",
+        header: "error final (m)",
+        value: |s| Some(s.metrics.tracking_error.r#final),
+        timing: false,
+    },
+    Column {
+        name: "tracking_error_max_after_settling",
+        header: "error after settling (m)",
+        value: |s| s.metrics.tracking_error.max_after_settling,
+        timing: false,
+    },
+    Column {
+        name: "position_violations",
+        header: "position violations",
+        value: |s| Some(s.metrics.limits.position_violations as f64),
+        timing: false,
+    },
+    Column {
+        name: "velocity_violations",
+        header: "velocity violations",
+        value: |s| Some(s.metrics.limits.velocity_violations as f64),
+        timing: false,
+    },
+    Column {
+        name: "closed_form_share",
+        header: "closed form",
+        value: |s| Some(s.metrics.closed_form_share),
+        timing: false,
+    },
+    Column {
+        name: "step_time_median_us",
+        header: "step median (us)",
+        value: |s| Some(s.metrics.solve_time_us.median),
+        timing: true,
+    },
+];
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// `sweep.csv`: `point,folder,<keys>,<metrics>`, one row per point in index order; numbers as
+/// `summary.json` has them (shortest round-trip decimals), empty when not defined.
+pub fn csv<'a>(
+    axes: &[Axis],
+    points: impl ExactSizeIterator<Item = (&'a [String], &'a Summary)>,
+) -> String {
+    let count = points.len();
+    let mut out = csv_header(axes);
+    for (i, (values, summary)) in points.enumerate() {
+        out += &csv_row(i, count, values, summary);
+    }
+    out
+}
+
+/// The header line of `sweep.csv` (with its line break).
+pub fn csv_header(axes: &[Axis]) -> String {
+    let mut header = vec!["point".to_string(), "folder".to_string()];
+    header.extend(axes.iter().map(|a| field(&a.key)));
+    header.extend(COLUMNS.iter().map(|c| c.name.to_string()));
+    header.join(",") + "\n"
+}
+
+/// Line `index` of `sweep.csv` among `count` points (with its line break): the point's grid
+/// `values` and the metrics of its run.
+pub fn csv_row(index: usize, count: usize, values: &[String], summary: &Summary) -> String {
+    let mut row = vec![index.to_string(), folder(index, count)];
+    row.extend(values.iter().map(|v| field(v)));
+    row.extend(
+        COLUMNS
+            .iter()
+            .map(|c| (c.value)(summary).map_or(String::new(), |v| v.to_string())),
+    );
+    row.join(",") + "\n"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_split_at_semicolons_and_at_commas_outside_brackets() {
+        let two = ["[0.8,0.8]", "[0.9,0.9]"].map(String::from).to_vec();
+        assert_eq!(split_values("[0.8,0.8];[0.9,0.9]"), two);
+        assert_eq!(split_values("[0.8,0.8], [0.9,0.9]"), two);
+        assert_eq!(split_values("0.1,0.2;0.3"), ["0.1", "0.2", "0.3"]);
+        assert_eq!(split_values(r#""a,b";{ q2 = 1.0, q3 = 2.0 }"#).len(), 2);
+        let axis = parse_axis("objectives.0.weight=0.5;1").unwrap();
+        assert_eq!(axis.key, "objectives.0.weight");
+        assert!(parse_axis("period").is_err());
+        assert!(parse_axis("period=0.1;;0.2").is_err());
+        assert!(parse_axis("a..b=1").is_err());
+    }
+
+    #[test]
+    fn points_vary_the_first_key_slowest_and_folders_sort() {
+        let axes = [parse_axis("a=1;2").unwrap(), parse_axis("b=1;2;3").unwrap()];
+        let grid = points(&axes);
+        assert_eq!(grid.len(), 6);
+        assert_eq!(grid[1], [0, 1]);
+        assert_eq!(grid[3], [1, 0]);
+        assert_eq!(folder(7, 1000), "point-007");
+        assert_eq!(folder(7, 1001), "point-0007");
+    }
+}
