@@ -1,0 +1,382 @@
+//! `nullspace.Controller`: the tracking controller, built once from the same data as a
+//! scenario's sections, stepped from numpy.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+use nullspace_control::TrackingController;
+use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::tasks::TaskTarget;
+use nullspace_scenario::{Scenario, Targets, spec_from_value};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+
+use crate::convert::{read_vector, target_of};
+use crate::errors::{ConfigError, config_error, control_error};
+use crate::report::PyStepReport;
+use crate::robot::{PyRobot, check_length};
+
+/// What errors of a controller's configuration are labelled with (in place of a file name).
+const LABEL: &str = "Controller";
+
+/// The tracking controller: tasks with priorities, objectives in their null space, limits and
+/// a solver, built once; `step` allocates nothing on the Rust side.
+#[pyclass(name = "Controller", module = "nullspace", unsendable)]
+pub struct PyController {
+    controller: TrackingController,
+    robot: Py<PyRobot>,
+    names: Vec<String>,
+    /// Reused by every step: one target per task.
+    targets: Vec<TaskTarget>,
+    /// The last step's report, for `last_report`.
+    last: Option<Py<PyStepReport>>,
+    /// Reused by every step: the coordinates.
+    q: Vec<f64>,
+}
+
+impl PyController {
+    /// A controller assembled by the scenario code (`Scenario::assemble`).
+    pub fn from_controller(
+        py: Python<'_>,
+        controller: TrackingController,
+        robot: Py<PyRobot>,
+    ) -> Self {
+        let names = (0..controller.task_count())
+            .map(|i| {
+                controller
+                    .stacked_task(i)
+                    .map_or_else(String::new, |(t, _)| t.name().to_string())
+            })
+            .collect::<Vec<_>>();
+        let _ = py;
+        PyController {
+            targets: vec![TaskTarget::fixed(Isometry3::identity()); names.len()],
+            controller,
+            robot,
+            names,
+            last: None,
+            q: Vec::new(),
+        }
+    }
+
+    /// Reads `targets` (one per task; one array for a single task) into the reused buffer.
+    fn read_targets(&mut self, targets: &Bound<'_, PyAny>) -> PyResult<()> {
+        let count = self.names.len();
+        let names = &self.names;
+        let what = |i: usize| move || format!("target of task `{}`", names[i]);
+        // Lists and tuples first: asking a list for `__array_interface__` raises (and formats)
+        // an AttributeError, which costs more than the rest of the call.
+        let sequence = targets.is_instance_of::<PyList>() || targets.is_instance_of::<PyTuple>();
+        if !sequence
+            && (targets.cast::<PyArrayDyn<f64>>().is_ok()
+                || targets.hasattr("__array_interface__")?)
+        {
+            if count != 1 {
+                return Err(PyValueError::new_err(format!(
+                    "targets: one array is the target of a controller with one task; this one \
+                     has {count} ({}): give a list",
+                    names.join(", ")
+                )));
+            }
+            let (now, next) = target_of(targets, what(0))?;
+            self.targets[0] = TaskTarget { now, next };
+            return Ok(());
+        }
+        let mut given = 0;
+        let mut read = |i: usize, item: &Bound<'_, PyAny>| -> PyResult<()> {
+            given += 1;
+            if i < count {
+                self.targets[i] = if item.is_none() {
+                    TaskTarget::fixed(Isometry3::identity())
+                } else {
+                    let (now, next) = target_of(item, what(i))?;
+                    TaskTarget { now, next }
+                };
+            }
+            Ok(())
+        };
+        // Lists and tuples are read in place; any other iterable through the iterator protocol.
+        if let Ok(list) = targets.cast::<PyList>() {
+            for (i, item) in list.iter().enumerate() {
+                read(i, &item)?;
+            }
+        } else if let Ok(tuple) = targets.cast::<PyTuple>() {
+            for (i, item) in tuple.iter().enumerate() {
+                read(i, &item)?;
+            }
+        } else {
+            for (i, item) in targets.try_iter()?.enumerate() {
+                read(i, &item?)?;
+            }
+        }
+        if given != count && !(given == 0 && self.all_targets_in_config()) {
+            return Err(PyValueError::new_err(format!(
+                "targets: {given} given for {count} tasks ({}); give one per task, None for a \
+                 task whose targets are in its config",
+                self.names.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+    /// Whether no task follows a target of the step (posture tasks only).
+    fn all_targets_in_config(&self) -> bool {
+        (0..self.names.len()).all(|i| {
+            self.controller
+                .stacked_task(i)
+                .is_some_and(|(task, _)| task.kind() == "posture")
+        })
+    }
+
+    /// One step into the controller's own command; the report's parts stay in the controller.
+    fn run_step(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        targets: &Bound<'_, PyAny>,
+        report: bool,
+    ) -> PyResult<()> {
+        self.read_targets(targets)?;
+        read_vector(q, &mut self.q, "q")?;
+        let robot = self.robot.get();
+        check_length(
+            &robot.robot,
+            "q",
+            self.q.len(),
+            robot.robot.nq(),
+            robot.robot.coordinate_names(),
+        )?;
+        let output = self
+            .controller
+            .step_tasks(&self.q, None, &self.targets)
+            .map_err(control_error)?;
+        self.last = if report {
+            let (solve, fallback, error) = (*output.report, output.fallback, output.error.to_vec());
+            Some(Py::new(
+                py,
+                PyStepReport::of(py, &self.controller, &solve, fallback, &error, &self.names)?,
+            )?)
+        } else {
+            None
+        };
+        Ok(())
+    }
+
+    /// The command, written into `out` when given (length nv, float64, contiguous).
+    fn command<'py>(
+        &self,
+        py: Python<'py>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let command = self.controller.command().as_slice();
+        match out {
+            None => Ok(PyArray1::from_slice(py, command)),
+            Some(out) => {
+                if out.len() != command.len() {
+                    return Err(PyValueError::new_err(format!(
+                        "out has {} values; the command has {} (one per input)",
+                        out.len(),
+                        command.len()
+                    )));
+                }
+                {
+                    let mut write = out.try_readwrite()?;
+                    let slice = write.as_slice_mut().map_err(|_| {
+                        PyValueError::new_err("out must be a contiguous float64 array")
+                    })?;
+                    slice.copy_from_slice(command);
+                }
+                Ok(out)
+            }
+        }
+    }
+}
+
+#[pymethods]
+impl PyController {
+    /// Builds the controller; every argument but `robot` and `period` takes the same data as
+    /// the same section of a scenario file (docs/scenario-format.md).
+    #[new]
+    #[pyo3(signature = (robot, tasks, *, period, solver="pseudo-inverse", objectives=None, obstacles=None, limits=None, qp=None, pseudo_inverse=None, input_weights=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        robot: Py<PyRobot>,
+        tasks: Bound<'_, PyAny>,
+        period: f64,
+        solver: &str,
+        objectives: Option<Bound<'_, PyAny>>,
+        obstacles: Option<Bound<'_, PyAny>>,
+        limits: Option<Bound<'_, PyAny>>,
+        qp: Option<Bound<'_, PyAny>>,
+        pseudo_inverse: Option<Bound<'_, PyAny>>,
+        input_weights: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let model = robot.get().robot.clone();
+        let spec = PyDict::new(py);
+        // The parts of a scenario a controller has no use for get neutral values: one step of
+        // duration, the robot already loaded, zeros as the initial state.
+        spec.set_item("robot", model.name())?;
+        spec.set_item("period", period)?;
+        spec.set_item("duration", period)?;
+        spec.set_item("solver", solver)?;
+        let initial = PyDict::new(py);
+        initial.set_item("q", vec![0.0; model.nq()])?;
+        spec.set_item("initial", initial)?;
+        spec.set_item("tasks", tasks)?;
+        for (key, value) in [
+            ("objectives", objectives),
+            ("obstacles", obstacles),
+            ("limits", limits),
+            ("qp", qp),
+            ("pseudo_inverse", pseudo_inverse),
+            ("input_weights", input_weights),
+        ] {
+            if let Some(value) = value.filter(|v| !v.is_none()) {
+                spec.set_item(key, value)?;
+            }
+        }
+        let json = py.import("json")?;
+        let kwargs = PyDict::new(py);
+        kwargs.set_item(
+            "default",
+            py.eval(
+                c"lambda o: o.tolist() if hasattr(o, 'tolist') else str(o)",
+                None,
+                None,
+            )?,
+        )?;
+        let text: String = json
+            .call_method("dumps", (spec,), Some(&kwargs))?
+            .extract()?;
+        let value: toml::Value = serde_json::from_str(&text).map_err(|e| {
+            ConfigError::new_err(format!(
+                "{LABEL}: {e} (null values cannot be given; leave the key out)"
+            ))
+        })?;
+        let label = Path::new(LABEL);
+        let scenario = spec_from_value(label, value)
+            .and_then(|spec| {
+                Scenario::from_parts(label, spec, Arc::clone(&model), Targets::PerStep)
+            })
+            .map_err(config_error)?;
+        let assembled = scenario.assemble().map_err(config_error)?;
+        Ok(Self::from_controller(py, assembled.controller, robot))
+    }
+
+    /// The robot the controller steps.
+    #[getter]
+    fn robot(&self, py: Python<'_>) -> Py<PyRobot> {
+        self.robot.clone_ref(py)
+    }
+
+    /// The control period `T0` in seconds.
+    #[getter]
+    fn period(&self) -> f64 {
+        self.controller.period()
+    }
+
+    /// The solver's name (`pseudo-inverse`, `active-set` or `clarabel`).
+    #[getter]
+    fn solver(&self) -> &'static str {
+        self.controller.solver_name()
+    }
+
+    /// The tasks' names, in the order `step` takes their targets.
+    #[getter]
+    fn task_names(&self) -> Vec<String> {
+        self.names.clone()
+    }
+
+    /// Each task's kind (`position`, `pose`, `posture`, ...), in the order of `task_names`.
+    #[getter]
+    fn task_kinds(&self) -> Vec<&'static str> {
+        (0..self.names.len())
+            .map(|i| {
+                self.controller
+                    .stacked_task(i)
+                    .map_or("", |(task, _)| task.kind())
+            })
+            .collect()
+    }
+
+    /// Number of inputs, the length of the command.
+    #[getter]
+    fn nv(&self) -> usize {
+        self.controller.model().nv()
+    }
+
+    /// One control step at `q`: one target per task. Returns the command `v(k)` (written into
+    /// `out` when given) and the report.
+    #[pyo3(signature = (q, targets=None, *, out=None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: Bound<'py, PyAny>,
+        targets: Option<Bound<'py, PyAny>>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Py<PyStepReport>)> {
+        let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
+        self.run_step(py, &q, &targets, true)?;
+        let report = self
+            .last
+            .as_ref()
+            .map(|r| r.clone_ref(py))
+            .expect("a report was made");
+        Ok((self.command(py, out)?, report))
+    }
+
+    /// `step` without building the report (the loop's fast path).
+    #[pyo3(signature = (q, targets=None, *, out=None))]
+    fn step_command<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: Bound<'py, PyAny>,
+        targets: Option<Bound<'py, PyAny>>,
+        out: Option<Bound<'py, PyArray1<f64>>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
+        self.run_step(py, &q, &targets, false)?;
+        self.command(py, out)
+    }
+
+    /// Runs `steps` control steps at `q` with `targets` inside Rust, timing each: the
+    /// durations in nanoseconds, to compare with the same step called from Python (the
+    /// overhead of the call). The controller's state moves on as after `steps` calls.
+    #[pyo3(signature = (q, targets=None, steps=10000))]
+    fn bench_step(
+        &mut self,
+        py: Python<'_>,
+        q: Bound<'_, PyAny>,
+        targets: Option<Bound<'_, PyAny>>,
+        steps: usize,
+    ) -> PyResult<Vec<f64>> {
+        let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
+        self.read_targets(&targets)?;
+        read_vector(&q, &mut self.q, "q")?;
+        let mut durations = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            let started = std::time::Instant::now();
+            let output = self
+                .controller
+                .step_tasks(&self.q, None, &self.targets)
+                .map_err(control_error)?;
+            std::hint::black_box(output.command);
+            durations.push(started.elapsed().as_nanos() as f64);
+        }
+        Ok(durations)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Controller(robot={:?}, tasks={:?}, solver={:?}, period={})",
+            self.controller.model().name(),
+            self.names,
+            self.controller.solver_name(),
+            self.controller.period()
+        )
+    }
+}

@@ -1,0 +1,222 @@
+"""The Python API end to end: the same robots, steps and runs as the command line's
+`inspect --json` and `run`, errors as typed exceptions, numpy in and out."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import nullspace
+
+ROOT = Path(__file__).resolve().parents[2]
+MANIFESTS = sorted(ROOT.glob("robots/*/robot.toml"))
+# Wall-clock figures differ from run to run; everything else must be identical.
+TIMING_KEYS = {"solve_time_us"}
+TIMING_COLUMNS = {"solve_us"}
+
+
+def random_configuration(robot: nullspace.Robot, rng: np.random.Generator) -> np.ndarray:
+    lower, upper = robot.position_limits
+    lower = np.where(np.isfinite(lower), lower, -2.0)
+    upper = np.where(np.isfinite(upper), upper, 2.0)
+    return rng.uniform(lower, upper)
+
+
+@pytest.mark.parametrize("manifest", MANIFESTS, ids=lambda p: p.parent.name)
+def test_inspect_equals_the_command_line(manifest: Path, cli: Path) -> None:
+    robot = nullspace.Robot.load(manifest)
+    rng = np.random.default_rng(13)
+    for _ in range(3):
+        q = random_configuration(robot, rng)
+        printed = subprocess.run(
+            [str(cli), "inspect", str(manifest), "--q", ",".join(repr(float(x)) for x in q), "--json"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        expected = json.loads(printed)
+        assert robot.inspect(q) == expected
+        # The arrays are the same numbers as the JSON.
+        pose = robot.pose(q)
+        assert pose.shape == (4, 4)
+        np.testing.assert_array_equal(pose[:3, 3], expected["position"])
+        np.testing.assert_array_equal(pose[:3, :3], expected["rotation"])
+        np.testing.assert_array_equal(robot.jacobian(q), expected["jacobian"])
+        assert robot.manipulability(q) == expected["manipulability"]
+
+
+@pytest.mark.parametrize("manifest", MANIFESTS, ids=lambda p: p.parent.name)
+def test_frame_jacobians_match_finite_differences(manifest: Path) -> None:
+    robot = nullspace.Robot.load(manifest)
+    rng = np.random.default_rng(7)
+    q = random_configuration(robot, rng)
+    dt = 1e-6
+    for frame in [None, *robot.link_names[1:]]:
+        jacobian = robot.jacobian(q, frame)
+        pose = robot.pose(q, frame)
+        for i in range(robot.nv):
+            v = np.zeros(robot.nv)
+            v[i] = 1.0
+            moved = robot.pose(robot.integrate(q, v, dt), frame)
+            np.testing.assert_allclose(
+                (moved[:3, 3] - pose[:3, 3]) / dt, jacobian[:3, i], atol=1e-5,
+                err_msg=f"{robot.name} {frame} input {robot.input_names[i]}")
+            rotation = moved[:3, :3] @ pose[:3, :3].T
+            omega = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0],
+                              rotation[1, 0] - rotation[0, 1]]) / (2 * dt)
+            np.testing.assert_allclose(omega, jacobian[3:, i], atol=1e-5)
+
+
+SCENARIOS = [
+    ("robots/akasha/experiment1.toml", []),
+    ("robots/akasha/experiment1.toml", ["solver=\"qp\"", "duration=10"]),
+    ("robots/akasha/experiment2.toml", ["duration=10"]),
+    ("robots/omni-panda/pose.toml", ["duration=5"]),
+    ("robots/dual-panda/reach.toml", ["duration=5"]),
+]
+
+
+@pytest.mark.parametrize("scenario,sets", SCENARIOS, ids=lambda v: str(v))
+def test_run_equals_the_command_line(scenario: str, sets: list[str], cli: Path,
+                                     tmp_path: Path) -> None:
+    path = ROOT / scenario
+    out = tmp_path / "out"
+    command = [str(cli), "run", str(path), "--out", str(out), "--no-plots"]
+    for assignment in sets:
+        command += ["--set", assignment]
+    subprocess.run(command, check=True, capture_output=True)
+    result = nullspace.Scenario.load(path, sets).run()
+
+    expected = json.loads((out / "summary.json").read_text())
+    summary = result.summary
+    for key in TIMING_KEYS:
+        assert key in summary and key in expected
+        summary.pop(key), expected.pop(key)
+    assert summary == expected
+
+    lines = (out / "trajectory.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    trajectory = result.trajectory
+    assert list(trajectory) == header
+    assert result.trajectory_csv.splitlines()[0] == lines[0]
+    for j, name in enumerate(header):
+        if name in TIMING_COLUMNS:
+            continue
+        column = [float(line.split(",")[j]) for line in lines[1:]]
+        np.testing.assert_array_equal(trajectory[name], column, err_msg=name)
+
+
+def test_a_controller_from_python_equals_the_scenario_controller() -> None:
+    """The controller built from dicts steps exactly as experiment 1's does."""
+    scenario = nullspace.Scenario.load(ROOT / "robots/akasha/experiment1.toml", ["duration=3"])
+    robot = scenario.robot
+    mine = nullspace.Controller(
+        robot,
+        [{"name": "tool", "kind": "position", "frame": "tool", "gains": [0.9, 0.9, 0.9]}],
+        period=0.1,
+        objectives=[{"kind": "posture", "weight": 1.0,
+                     "targets": {"q1": 0.0, "q2": 1.22, "q3": -1.05}}],
+    )
+    theirs = scenario.controller()
+    q_mine = scenario.q0
+    q_theirs = scenario.q0
+    for k in range(30):
+        targets = scenario.targets(k * scenario.period)
+        v_mine, report = mine.step(q_mine, targets)
+        v_theirs = theirs.step_command(q_theirs, targets)
+        np.testing.assert_allclose(v_mine, v_theirs, rtol=0, atol=1e-12)
+        q_mine = robot.integrate(q_mine, v_mine, 0.1)
+        q_theirs = robot.integrate(q_theirs, v_theirs, 0.1)
+    # The loop above is the exact plant: its final error is the scenario run's.
+    run = scenario.run().trajectory
+    final = np.array([run["e.x"][-1], run["e.y"][-1], run["e.z"][-1]])
+    np.testing.assert_allclose(report.tasks[0].error, report.error)
+    assert np.linalg.norm(final) < 0.05
+
+
+def test_step_writes_into_out_and_takes_lists() -> None:
+    robot = nullspace.Robot.load(ROOT / "robots/akasha/robot.toml")
+    controller = nullspace.Controller(
+        robot, [{"name": "tool", "kind": "position", "frame": "tool", "gains": [0.9]}],
+        period=0.1)
+    q = [0.0, 0.0, 0.0, 0.0, 1.0, -1.0]
+    out = np.zeros(robot.nv)
+    command = controller.step_command(q, [[0.7, 0.1, 0.4]], out=out)
+    assert command is out and np.all(np.isfinite(out)) and np.any(out != 0)
+    again, report = controller.step(np.array(q), np.array([0.7, 0.1, 0.4]))
+    np.testing.assert_array_equal(again, out)
+    assert report.solver == "pseudo-inverse" and report.closed_form and report.fallback is None
+    assert [t.name for t in report.tasks] == ["tool"]
+    # A strided view is read as its values.
+    wide = np.zeros(2 * len(q))
+    wide[::2] = q
+    np.testing.assert_array_equal(controller.step_command(wide[::2], [[0.7, 0.1, 0.4]]), out)
+
+
+def test_errors_are_typed_and_name_what_is_at_fault(tmp_path: Path) -> None:
+    robot = nullspace.Robot.load(ROOT / "robots/akasha/robot.toml")
+    with pytest.raises(nullspace.RobotError, match="no such file|No such file|nope.toml"):
+        nullspace.Robot.load(tmp_path / "nope.toml")
+    with pytest.raises(nullspace.RobotError, match="no link `hand`"):
+        robot.pose(np.zeros(6), "hand")
+    with pytest.raises(ValueError, match="q has 3 values but robot `akasha` has 6"):
+        robot.pose([0.0, 0.0, 0.0])
+    with pytest.raises(nullspace.ConfigError, match=r"tasks\[0\]\.frame.*no link `hand`"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "hand",
+                                      "gains": [0.9]}], period=0.1)
+    with pytest.raises(nullspace.ConfigError, match=r"gains"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "tool",
+                                      "gains": [1.5]}], period=0.1)
+    with pytest.raises(nullspace.ConfigError, match=r"objectives\[0\]"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "tool",
+                                      "gains": [0.9]}], period=0.1,
+                             objectives=[{"kind": "posture", "targets": {"q9": 1.0}}])
+    with pytest.raises(nullspace.ConfigError, match=r"qp\.max_iter|qp"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "tool",
+                                      "gains": [0.9]}], period=0.1, solver="qp",
+                             qp={"max_iter": 0})
+    controller = nullspace.Controller(
+        robot, [{"name": "t", "kind": "position", "frame": "tool", "gains": [0.9]}], period=0.1)
+    with pytest.raises(ValueError, match="1 given for|given for 1 tasks"):
+        controller.step(np.zeros(6), [None, None])
+    with pytest.raises(ValueError, match="shape"):
+        controller.step(np.zeros(6), [np.zeros(5)])
+    with pytest.raises(nullspace.ControlError, match="finite|NaN"):
+        controller.step(np.array([0, 0, 0, 0, np.nan, 0.0]), [[0.7, 0.1, 0.4]])
+    with pytest.raises(nullspace.ScenarioError, match=r"duration"):
+        nullspace.Scenario.load(ROOT / "robots/akasha/experiment1.toml", ["duration=-1"])
+    assert issubclass(nullspace.ConfigError, nullspace.NullspaceError)
+
+
+def test_a_stack_with_priorities_and_the_qp() -> None:
+    """Two levels on the mobile Panda with the QP: the pose first, the base heading second."""
+    robot = nullspace.Robot.load(ROOT / "robots/omni-panda/robot.toml")
+    tip = robot.tip_link
+    controller = nullspace.Controller(
+        robot,
+        [
+            {"name": "hand", "kind": "pose", "frame": tip, "gains": [0.8], "priority": 1},
+            {"name": "heading", "kind": "base_heading", "gains": [0.9], "priority": 2},
+        ],
+        period=0.05,
+        solver="qp",
+        limits={"position": {"gain": 0.5}},
+    )
+    # The Panda's ready posture, away from its singular stretched-out zero.
+    q = np.concatenate([[0.0, 0.0, 0.0], [0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]])
+    start = robot.pose(q)
+    goal = start.copy()
+    goal[:3, 3] += [0.2, -0.1, 0.05]
+    heading = np.eye(4)
+    heading[:2, :2] = [[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]]
+    for _ in range(200):
+        v, report = controller.step(q, [goal, heading])
+        q = robot.integrate(q, v, controller.period)
+    assert report.solver == "active-set" and report.fallback is None
+    assert np.linalg.norm(robot.pose(q)[:3, 3] - goal[:3, 3]) < 1e-4
+    assert abs(q[2] - 0.3) < 1e-3
+    assert [t.priority for t in report.tasks] == [1, 2]
