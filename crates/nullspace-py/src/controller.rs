@@ -169,12 +169,18 @@ impl PyController {
     fn command<'py>(
         &self,
         py: Python<'py>,
-        out: Option<Bound<'py, PyArray1<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let command = self.controller.command().as_slice();
         match out {
             None => Ok(PyArray1::from_slice(py, command)),
             Some(out) => {
+                let out = out.cast_into::<PyArray1<f64>>().map_err(|_| {
+                    PyValueError::new_err(format!(
+                        "out must be a 1-D float64 array of length {} (one value per input)",
+                        command.len()
+                    ))
+                })?;
                 if out.len() != command.len() {
                     return Err(PyValueError::new_err(format!(
                         "out has {} values; the command has {} (one per input)",
@@ -317,7 +323,7 @@ impl PyController {
         py: Python<'py>,
         q: Bound<'py, PyAny>,
         targets: Option<Bound<'py, PyAny>>,
-        out: Option<Bound<'py, PyArray1<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Py<PyStepReport>)> {
         let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
         self.run_step(py, &q, &targets, true)?;
@@ -336,7 +342,7 @@ impl PyController {
         py: Python<'py>,
         q: Bound<'py, PyAny>,
         targets: Option<Bound<'py, PyAny>>,
-        out: Option<Bound<'py, PyArray1<f64>>>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
         self.run_step(py, &q, &targets, false)?;

@@ -89,30 +89,15 @@ pub fn target_of(
             &converted
         }
     };
-    // Copied out without a borrow of the array (registering one with numpy costs more than
-    // the rest of the call): a contiguous array in one copy, any other element by element.
+    // Copied out element by element into the stack, through fixed-rank views: no borrow to
+    // register with numpy and nothing allocated, which would cost more than the rest of the call.
     let mut buffer = [0.0; 32];
     let shape = array.shape();
     let count: usize = shape.iter().product();
-    let owned;
-    let values: &[f64] = if count > buffer.len() {
-        &[]
-    } else if let Ok(contiguous) = array.to_vec() {
-        owned = contiguous;
-        &owned
-    } else {
-        let mut index = [0usize; 3];
-        let dims = shape.len().min(3);
-        for (k, slot) in buffer.iter_mut().take(count).enumerate() {
-            let mut rest = k;
-            for axis in (0..dims).rev() {
-                index[axis] = rest % shape[axis];
-                rest /= shape[axis];
-            }
-            *slot = array.get_owned(&index[..dims]).unwrap_or(f64::NAN);
-        }
-        &buffer[..count]
-    };
+    if count <= buffer.len() {
+        copy_elements(array, shape, &mut buffer[..count]);
+    }
+    let values = &buffer[..count.min(buffer.len())];
     let position = |p: &[f64]| -> PyResult<Isometry3<f64>> {
         if p.iter().any(|x| !x.is_finite()) {
             return Err(PyValueError::new_err(format!(
@@ -144,6 +129,36 @@ pub fn target_of(
     }
 }
 
+/// Copies the elements of an array of rank 1 to 3 into `out`, in C order.
+fn copy_elements(array: &Bound<'_, PyArrayDyn<f64>>, shape: &[usize], out: &mut [f64]) {
+    let mut slots = out.iter_mut();
+    if let Ok(a) = array.cast::<PyArray1<f64>>() {
+        for i in 0..shape[0] {
+            if let Some(slot) = slots.next() {
+                *slot = a.get_owned([i]).unwrap_or(f64::NAN);
+            }
+        }
+    } else if let Ok(a) = array.cast::<PyArray2<f64>>() {
+        for i in 0..shape[0] {
+            for j in 0..shape[1] {
+                if let Some(slot) = slots.next() {
+                    *slot = a.get_owned([i, j]).unwrap_or(f64::NAN);
+                }
+            }
+        }
+    } else if let Ok(a) = array.cast::<PyArray3<f64>>() {
+        for i in 0..shape[0] {
+            for j in 0..shape[1] {
+                for k in 0..shape[2] {
+                    if let Some(slot) = slots.next() {
+                        *slot = a.get_owned([i, j, k]).unwrap_or(f64::NAN);
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// Copies a 1-D array of numbers (any strides; a list is converted first) into `out`, which
 /// is resized to its length (allocating only when it grows).
 pub fn read_vector(value: &Bound<'_, PyAny>, out: &mut Vec<f64>, what: &str) -> PyResult<()> {
@@ -152,12 +167,15 @@ pub fn read_vector(value: &Bound<'_, PyAny>, out: &mut Vec<f64>, what: &str) -> 
         Ok(array) => array,
         Err(_) => {
             let numpy = value.py().import("numpy")?;
-            converted = numpy
-                .call_method1("asarray", (value, "float64"))?
-                .cast_into::<PyArray1<f64>>()
-                .map_err(|_| {
-                    PyValueError::new_err(format!("{what}: expected a 1-D array of numbers"))
-                })?;
+            let any = numpy
+                .call_method1("asarray", (value, "float64"))
+                .map_err(|e| PyValueError::new_err(format!("{what}: expected numbers ({e})")))?;
+            let shape: Vec<usize> = any.getattr("shape")?.extract()?;
+            converted = any.cast_into::<PyArray1<f64>>().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "{what}: expected a 1-D array of numbers, not one of shape {shape:?}"
+                ))
+            })?;
             &converted
         }
     };

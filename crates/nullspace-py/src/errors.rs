@@ -14,7 +14,8 @@ create_exception!(
     nullspace,
     RobotError,
     NullspaceError,
-    "A robot (manifest, URDF, mesh) could not be loaded, or a link or frame is unknown."
+    "A robot (manifest, URDF, mesh) could not be loaded, a link or frame is unknown, or its \
+     kinematics were asked at invalid coordinates."
 );
 create_exception!(
     nullspace,
@@ -33,7 +34,8 @@ create_exception!(
     nullspace,
     ControlError,
     NullspaceError,
-    "A control step failed (wrong length of q, a non-finite value, a missing target)."
+    "A control step failed: a non-finite value in q or in what a task, objective or limit \
+     computed (the message names it). Wrong lengths and shapes are ValueErrors."
 );
 
 /// A robot's loading or kinematics error.

@@ -1,11 +1,11 @@
 //! Python bindings of nullspace (PyO3): the native module `nullspace._core`, which the pure
 //! Python package `nullspace` (under `python/`) re-exports.
 //!
-//! The bindings mirror the library: [`robot::PyRobot`] is the immutable model (forward
-//! kinematics, Jacobians, manipulability as numpy arrays), [`controller::PyController`] the
+//! The bindings mirror the library: `Robot` (`robot.rs`) is the immutable model (forward
+//! kinematics, Jacobians, manipulability as numpy arrays), `Controller` (`controller.rs`) the
 //! tracking controller with its tasks, objectives, limits and solver, built from the same data
 //! as a scenario file's sections and stepped from numpy without allocating on the Rust side,
-//! and [`scenario::PyScenario`] a scenario file run as `nullspace run` runs it. Every Rust
+//! and `Scenario` (`scenario.rs`) a scenario file run as `nullspace run` runs it. Every Rust
 //! error becomes a Python exception (a subclass of `NullspaceError`) carrying its message.
 
 use pyo3::prelude::*;
@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 mod controller;
 mod convert;
 mod errors;
+mod joint;
 mod report;
 mod robot;
 mod scenario;
@@ -29,7 +30,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("ConfigError", py.get_type::<errors::ConfigError>())?;
     m.add("ControlError", py.get_type::<errors::ControlError>())?;
-    m.add_class::<robot::PyJoint>()?;
+    m.add_class::<joint::PyJoint>()?;
     m.add_class::<robot::PyRobot>()?;
     m.add_class::<report::PyTaskReport>()?;
     m.add_class::<report::PyStepReport>()?;

@@ -4,27 +4,14 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use nalgebra::{DMatrix, Matrix6xX};
-use nullspace_kinematics::{BaseKind, JointKind, KinematicModel, Robot};
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1};
+use nullspace_kinematics::{BaseKind, KinematicModel, Robot};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::{jacobian_array, pose_array};
+use crate::convert::{jacobian_array, pose_array, read_vector};
 use crate::errors::{RobotError, robot_error};
-
-/// The values of a 1-D array, borrowed when contiguous.
-pub fn values<'a>(
-    array: &'a PyArrayLike1<'_, f64, AllowTypeChange>,
-    owned: &'a mut Vec<f64>,
-) -> &'a [f64] {
-    match array.as_slice() {
-        Ok(slice) => slice,
-        Err(_) => {
-            *owned = array.as_array().iter().copied().collect();
-            owned
-        }
-    }
-}
+use crate::joint::{PyJoint, Sources, joints_of};
 
 /// Checks that `q` has one value per coordinate of `robot`.
 pub fn check_length(
@@ -44,85 +31,11 @@ pub fn check_length(
     )))
 }
 
-/// One moving joint of the arm chain, as loaded from the URDF: `origin` is its frame in the
-/// frame of its parent joint (`parent`, an index into `Robot.joints`; the base link for a root
-/// joint), fixed joints of the URDF folded in.
-#[pyclass(name = "Joint", module = "nullspace", frozen, get_all)]
-pub struct PyJoint {
-    /// The joint's name in the URDF.
-    name: String,
-    /// `revolute` or `prismatic`.
-    kind: &'static str,
-    /// Index in `Robot.joints` of the joint before it (None: it hangs from the base link).
-    parent: Option<usize>,
-    /// The first link it moves.
-    child_link: String,
-    /// 4 x 4 pose of its frame in its parent joint's frame (the base link's for a root).
-    origin: Py<PyArray2<f64>>,
-    /// Unit axis in its own frame.
-    axis: Py<PyArray1<f64>>,
-    /// Lower position limit (rad or m).
-    lower: f64,
-    /// Upper position limit (rad or m).
-    upper: f64,
-    /// Largest absolute velocity (rad/s or m/s).
-    max_velocity: f64,
-}
-
-#[pymethods]
-impl PyJoint {
-    fn __repr__(&self) -> String {
-        format!(
-            "Joint(name={:?}, kind={:?}, parent={:?}, child_link={:?})",
-            self.name, self.kind, self.parent, self.child_link
-        )
-    }
-}
-
 /// An immutable robot model: a mobile base and an arm chain from URDF.
 #[pyclass(name = "Robot", module = "nullspace", frozen)]
 pub struct PyRobot {
     pub robot: Arc<Robot>,
     sources: Sources,
-}
-
-/// The files a robot was loaded from, for programs that read them again (a physics engine's
-/// own URDF importer).
-#[derive(Default)]
-struct Sources {
-    path: Option<PathBuf>,
-    urdf: Option<PathBuf>,
-    srdf: Option<PathBuf>,
-    mesh_paths: Vec<PathBuf>,
-}
-
-impl Sources {
-    /// The files behind `path`, a manifest or a bare URDF that has been loaded already.
-    fn of(path: &std::path::Path) -> Self {
-        let is_urdf = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("urdf") || e.eq_ignore_ascii_case("xml"));
-        if is_urdf {
-            return Sources {
-                path: Some(path.to_path_buf()),
-                urdf: Some(path.to_path_buf()),
-                ..Sources::default()
-            };
-        }
-        match nullspace_kinematics::RobotManifest::read(path) {
-            // The manifest reader has resolved its paths against the manifest's folder.
-            Ok(manifest) => Sources {
-                path: Some(path.to_path_buf()),
-                urdf: Some(manifest.urdf),
-                srdf: manifest.collision.srdf,
-                mesh_paths: manifest.mesh_paths,
-            },
-            Err(_) => Sources {
-                path: Some(path.to_path_buf()),
-                ..Sources::default()
-            },
-        }
-    }
 }
 
 impl PyRobot {
@@ -147,9 +60,9 @@ impl PyRobot {
         }
     }
 
-    fn coordinates(&self, q: &PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<Vec<f64>> {
-        let mut owned = Vec::new();
-        let q = values(q, &mut owned).to_vec();
+    fn coordinates(&self, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+        let mut q = Vec::new();
+        read_vector(value, &mut q, "q")?;
         check_length(
             &self.robot,
             "q",
@@ -265,32 +178,7 @@ impl PyRobot {
     /// The moving joints of the arm, in the order of their coordinates.
     #[getter]
     fn joints(&self, py: Python<'_>) -> Vec<PyJoint> {
-        let chain = self.robot.chain();
-        chain
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(i, joint)| {
-                // The first link the joint moves (fixed joints of the URDF are merged away).
-                let child = chain.links.iter().find(|l| l.joint == Some(i));
-                let origin = pose_array(py, &joint.origin).unbind();
-                let axis = PyArray1::from_slice(py, joint.axis.as_slice()).unbind();
-                PyJoint {
-                    name: joint.name.clone(),
-                    kind: match joint.kind {
-                        JointKind::Revolute => "revolute",
-                        JointKind::Prismatic => "prismatic",
-                    },
-                    parent: chain.parent(i),
-                    child_link: child.map_or_else(String::new, |l| l.name.clone()),
-                    origin,
-                    axis,
-                    lower: joint.lower,
-                    upper: joint.upper,
-                    max_velocity: joint.max_velocity,
-                }
-            })
-            .collect()
+        joints_of(py, self.robot.chain())
     }
 
     /// Lower and upper limit of each coordinate (`-inf`/`inf` when unlimited).
@@ -351,7 +239,7 @@ impl PyRobot {
     fn pose<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLike1<'py, f64, AllowTypeChange>,
+        q: Bound<'py, PyAny>,
         frame: Option<&str>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.coordinates(&q)?;
@@ -364,7 +252,7 @@ impl PyRobot {
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLike1<'py, f64, AllowTypeChange>,
+        q: Bound<'py, PyAny>,
         frame: Option<&str>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.coordinates(&q)?;
@@ -373,7 +261,7 @@ impl PyRobot {
     }
 
     /// Yoshikawa's manipulability of the tool's position rows, sqrt(det(J J^T)).
-    fn manipulability(&self, q: PyArrayLike1<'_, f64, AllowTypeChange>) -> PyResult<f64> {
+    fn manipulability(&self, q: Bound<'_, PyAny>) -> PyResult<f64> {
         let q = self.coordinates(&q)?;
         let (_, jacobian) = self.frame(&q, None)?;
         let rows = DMatrix::from_fn(3, self.robot.nv(), |i, j| jacobian[(i, j)]);
@@ -381,11 +269,7 @@ impl PyRobot {
     }
 
     /// The object `nullspace inspect ROBOT --q ... --json` prints.
-    fn inspect<'py>(
-        &self,
-        py: Python<'py>,
-        q: PyArrayLike1<'py, f64, AllowTypeChange>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+    fn inspect<'py>(&self, py: Python<'py>, q: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let q = self.coordinates(&q)?;
         let (pose, jacobian) = self.frame(&q, None)?;
         let robot = self.robot.as_ref();
@@ -410,14 +294,15 @@ impl PyRobot {
     fn integrate<'py>(
         &self,
         py: Python<'py>,
-        q: PyArrayLike1<'py, f64, AllowTypeChange>,
-        v: PyArrayLike1<'py, f64, AllowTypeChange>,
+        q: Bound<'py, PyAny>,
+        v: Bound<'py, PyAny>,
         dt: f64,
         method: &str,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.coordinates(&q)?;
-        let mut owned = Vec::new();
-        let v = values(&v, &mut owned);
+        let mut inputs = Vec::new();
+        read_vector(&v, &mut inputs, "v")?;
+        let v = inputs.as_slice();
         check_length(
             &self.robot,
             "v",

@@ -41,7 +41,8 @@ class NullspaceError(Exception):
     """Base class of every error raised by nullspace; the message is the Rust error's."""
 
 class RobotError(NullspaceError):
-    """A robot (manifest, URDF, mesh) could not be loaded, or a link or frame is unknown."""
+    """A robot (manifest, URDF, mesh) could not be loaded, a link or frame is unknown, or its
+    kinematics were asked at invalid coordinates (a non-finite value)."""
 
 class ScenarioError(NullspaceError):
     """A scenario could not be read, validated or run; the message names the file and field."""
@@ -51,11 +52,13 @@ class ConfigError(NullspaceError):
     names the field (`tasks[0].gains`, `limits.position.gain`, ...)."""
 
 class ControlError(NullspaceError):
-    """A control step failed (wrong length of `q`, a non-finite value, a missing target)."""
+    """A control step failed: a non-finite value in `q` or in what a task, objective or limit
+    computed (the message names it). Wrong lengths and shapes are `ValueError`s."""
 
 @final
 class Joint:
-    """One moving joint of the arm chain, as loaded from the URDF (fixed joints folded in)."""
+    """One moving joint of the arm chain, as loaded from the URDF (fixed joints folded in), with
+    the manifest's limit overrides."""
 
     name: str
     kind: Literal["revolute", "prismatic"]
