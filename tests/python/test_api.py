@@ -220,3 +220,23 @@ def test_a_stack_with_priorities_and_the_qp() -> None:
     assert np.linalg.norm(robot.pose(q)[:3, 3] - goal[:3, 3]) < 1e-4
     assert abs(q[2] - 0.3) < 1e-3
     assert [t.priority for t in report.tasks] == [1, 2]
+
+
+def test_a_measured_tool_pose_replaces_forward_kinematics() -> None:
+    robot = nullspace.Robot.load(ROOT / "robots/akasha/robot.toml")
+    # Without `frame` the task is on the tool, the frame a measured pose stands for.
+    controller = nullspace.Controller(
+        robot, [{"name": "tool", "kind": "position", "gains": [0.9]}], period=0.1)
+    q = np.array([0.0, 0.0, 0.0, 0.0, 1.0, -1.0])
+    target = [np.array([0.7, 0.1, 0.4])]
+    from_kinematics, report = controller.step(q, target)
+    same, _ = controller.step(q, target, measured_tool=robot.pose(q))
+    np.testing.assert_allclose(same, from_kinematics, rtol=0, atol=1e-12)
+    measured = robot.pose(q)
+    measured[:3, 3] += [0.01, 0.0, 0.0]
+    shifted, shifted_report = controller.step(q, target, measured_tool=measured)
+    # The law sees the tool 1 cm further along x: the error shrinks by that much.
+    np.testing.assert_allclose(shifted_report.error, report.error - [0.01, 0.0, 0.0], atol=1e-12)
+    assert not np.allclose(shifted, from_kinematics)
+    with pytest.raises(ValueError, match="measured_tool: expected a 4 x 4 pose"):
+        controller.step(q, target, measured_tool=np.zeros(3))

@@ -19,6 +19,20 @@ use crate::errors::{ConfigError, config_error, control_error};
 use crate::report::PyStepReport;
 use crate::robot::{PyRobot, check_length};
 
+/// A measured tool pose: a 4 x 4 rigid transform.
+fn measured_pose(value: &Bound<'_, PyAny>) -> PyResult<Isometry3<f64>> {
+    let shape: Vec<usize> = value
+        .getattr("shape")
+        .and_then(|s| s.extract())
+        .unwrap_or_default();
+    if shape != [4, 4] {
+        return Err(PyValueError::new_err(format!(
+            "measured_tool: expected a 4 x 4 pose, not an array of shape {shape:?}"
+        )));
+    }
+    Ok(target_of(value, || "measured_tool".to_string())?.0)
+}
+
 /// What errors of a controller's configuration are labelled with (in place of a file name).
 const LABEL: &str = "Controller";
 
@@ -31,8 +45,6 @@ pub struct PyController {
     names: Vec<String>,
     /// Reused by every step: one target per task.
     targets: Vec<TaskTarget>,
-    /// The last step's report, for `last_report`.
-    last: Option<Py<PyStepReport>>,
     /// Reused by every step: the coordinates.
     q: Vec<f64>,
 }
@@ -57,7 +69,6 @@ impl PyController {
             controller,
             robot,
             names,
-            last: None,
             q: Vec::new(),
         }
     }
@@ -131,14 +142,15 @@ impl PyController {
         })
     }
 
-    /// One step into the controller's own command; the report's parts stay in the controller.
+    /// One step into the controller's own command, and its report when asked for.
     fn run_step(
         &mut self,
         py: Python<'_>,
         q: &Bound<'_, PyAny>,
         targets: &Bound<'_, PyAny>,
+        measured_tool: Option<&Bound<'_, PyAny>>,
         report: bool,
-    ) -> PyResult<()> {
+    ) -> PyResult<Option<Py<PyStepReport>>> {
         self.read_targets(targets)?;
         read_vector(q, &mut self.q, "q")?;
         let robot = self.robot.get();
@@ -149,20 +161,20 @@ impl PyController {
             robot.robot.nq(),
             robot.robot.coordinate_names(),
         )?;
+        let measured = match measured_tool {
+            Some(pose) if !pose.is_none() => Some(measured_pose(pose)?),
+            _ => None,
+        };
         let output = self
             .controller
-            .step_tasks(&self.q, None, &self.targets)
+            .step_tasks(&self.q, measured.as_ref(), &self.targets)
             .map_err(control_error)?;
-        self.last = if report {
-            let (solve, fallback, error) = (*output.report, output.fallback, output.error.to_vec());
-            Some(Py::new(
-                py,
-                PyStepReport::of(py, &self.controller, &solve, fallback, &error, &self.names)?,
-            )?)
-        } else {
-            None
-        };
-        Ok(())
+        if !report {
+            return Ok(None);
+        }
+        let (solve, fallback, error) = (*output.report, output.fallback, output.error.to_vec());
+        let report = PyStepReport::of(py, &self.controller, &solve, fallback, &error, &self.names)?;
+        Ok(Some(Py::new(py, report)?))
     }
 
     /// The command, written into `out` when given (length nv, float64, contiguous).
@@ -315,37 +327,36 @@ impl PyController {
         self.controller.model().nv()
     }
 
-    /// One control step at `q`: one target per task. Returns the command `v(k)` (written into
-    /// `out` when given) and the report.
-    #[pyo3(signature = (q, targets=None, *, out=None))]
+    /// One control step at `q`: one target per task; `measured_tool`, a measured 4 x 4 pose of
+    /// the tool, replaces forward kinematics for tasks on the tool (those without a `frame`). Returns the command `v(k)`
+    /// (written into `out` when given) and the report.
+    #[pyo3(signature = (q, targets=None, *, measured_tool=None, out=None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         q: Bound<'py, PyAny>,
         targets: Option<Bound<'py, PyAny>>,
+        measured_tool: Option<Bound<'py, PyAny>>,
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Py<PyStepReport>)> {
         let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
-        self.run_step(py, &q, &targets, true)?;
-        let report = self
-            .last
-            .as_ref()
-            .map(|r| r.clone_ref(py))
-            .expect("a report was made");
+        let report = self.run_step(py, &q, &targets, measured_tool.as_ref(), true)?;
+        let report = report.ok_or_else(|| PyValueError::new_err("no report was made"))?;
         Ok((self.command(py, out)?, report))
     }
 
     /// `step` without building the report (the loop's fast path).
-    #[pyo3(signature = (q, targets=None, *, out=None))]
+    #[pyo3(signature = (q, targets=None, *, measured_tool=None, out=None))]
     fn step_command<'py>(
         &mut self,
         py: Python<'py>,
         q: Bound<'py, PyAny>,
         targets: Option<Bound<'py, PyAny>>,
+        measured_tool: Option<Bound<'py, PyAny>>,
         out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
-        self.run_step(py, &q, &targets, false)?;
+        self.run_step(py, &q, &targets, measured_tool.as_ref(), false)?;
         self.command(py, out)
     }
 

@@ -253,15 +253,19 @@ class Controller:
         q: _ArrayLike,
         targets: Sequence[_Target] | _ArrayLike | None = None,
         *,
+        measured_tool: _ArrayLike | None = None,
         out: _FloatArray | None = None,
     ) -> tuple[_FloatArray, StepReport]:
         """One control step at coordinates `q`: one target per task, in the order of
-        `tasks`. Returns the command `v(k)` (written into `out` when given) and the report."""
+        `tasks`; `measured_tool`, a measured 4 x 4 tool pose `h(k)`, replaces forward kinematics
+        for tasks on the tool (those without a `frame`). Returns the command `v(k)` (written into `out` when given) and
+        the report."""
     def step_command(
         self,
         q: _ArrayLike,
         targets: Sequence[_Target] | _ArrayLike | None = None,
         *,
+        measured_tool: _ArrayLike | None = None,
         out: _FloatArray | None = None,
     ) -> _FloatArray:
         """`step` without building the report: the loop's fast path."""
