@@ -240,3 +240,30 @@ def test_a_measured_tool_pose_replaces_forward_kinematics() -> None:
     assert not np.allclose(shifted, from_kinematics)
     with pytest.raises(ValueError, match="measured_tool: expected a 4 x 4 pose"):
         controller.step(q, target, measured_tool=np.zeros(3))
+
+
+def test_targets_in_the_base_link() -> None:
+    """`frame_of_reference = "base"`: the target is where the tool must be relative to the
+    base link, whatever the base does; `odometry` has no meaning without a run and is refused."""
+    robot = nullspace.Robot.load(ROOT / "robots/akasha/robot.toml")
+    controller = nullspace.Controller(
+        robot,
+        [{"name": "reach", "kind": "position", "frame": "tool", "gains": [0.8],
+          "frame_of_reference": "base"}],
+        period=0.1,
+    )
+    q = np.array([1.0, -0.5, 0.8, 0.0, 1.2, -1.0])
+    in_base = np.array([0.45, 0.1, 0.5])
+    for _ in range(150):
+        v, report = controller.step(q, [in_base])
+        q = robot.integrate(q, v, 0.1)
+    relative = np.linalg.inv(robot.pose(q, robot.base_link)) @ robot.pose(q)
+    np.testing.assert_allclose(relative[:3, 3], in_base, atol=1e-6)
+    assert report.tasks[0].error_norm < 1e-6
+    with pytest.raises(nullspace.ConfigError, match=r"tasks\[0\]\.frame_of_reference"):
+        nullspace.Controller(
+            robot,
+            [{"name": "reach", "kind": "position", "frame": "tool", "gains": [0.8],
+              "frame_of_reference": "odometry"}],
+            period=0.1,
+        )
