@@ -131,11 +131,11 @@ def test_a_controller_from_python_equals_the_scenario_controller() -> None:
         np.testing.assert_allclose(v_mine, v_theirs, rtol=0, atol=1e-12)
         q_mine = robot.integrate(q_mine, v_mine, 0.1)
         q_theirs = robot.integrate(q_theirs, v_theirs, 0.1)
-    # The loop above is the exact plant: its final error is the scenario run's.
+    # The loop above is the exact plant: the error of its last step is the scenario run's at
+    # the same sample.
     run = scenario.run().trajectory
-    final = np.array([run["e.x"][-1], run["e.y"][-1], run["e.z"][-1]])
-    np.testing.assert_allclose(report.tasks[0].error, report.error)
-    assert np.linalg.norm(final) < 0.05
+    last = np.array([run["e.x"][29], run["e.y"][29], run["e.z"][29]])
+    np.testing.assert_allclose(report.error, last, rtol=0, atol=1e-12)
 
 
 def test_step_writes_into_out_and_takes_lists() -> None:
@@ -175,16 +175,28 @@ def test_errors_are_typed_and_name_what_is_at_fault(tmp_path: Path) -> None:
         nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "tool",
                                       "gains": [0.9]}], period=0.1,
                              objectives=[{"kind": "posture", "targets": {"q9": 1.0}}])
-    with pytest.raises(nullspace.ConfigError, match=r"qp\.max_iter|qp"):
+    with pytest.raises(nullspace.ConfigError, match=r"qp\.max_iter"):
         nullspace.Controller(robot, [{"name": "t", "kind": "position", "frame": "tool",
                                       "gains": [0.9]}], period=0.1, solver="qp",
                              qp={"max_iter": 0})
     controller = nullspace.Controller(
         robot, [{"name": "t", "kind": "position", "frame": "tool", "gains": [0.9]}], period=0.1)
-    with pytest.raises(ValueError, match="1 given for|given for 1 tasks"):
-        controller.step(np.zeros(6), [None, None])
+    with pytest.raises(ValueError, match="2 given for 1 tasks"):
+        controller.step(np.zeros(6), [[0.7, 0.1, 0.4], [0.7, 0.1, 0.4]])
     with pytest.raises(ValueError, match="shape"):
         controller.step(np.zeros(6), [np.zeros(5)])
+    with pytest.raises(ValueError, match="task `t` follows a target"):
+        controller.step(np.zeros(6), [None])
+    with pytest.raises(ValueError, match="target of task `t`: expected numbers"):
+        controller.step(np.zeros(6), [["a", "b", "c"]])
+    with pytest.raises(nullspace.ConfigError, match="period"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "gains": [0.9]}],
+                             period=float("nan"))
+    with pytest.raises(nullspace.ConfigError, match="finite"):
+        nullspace.Controller(robot, [{"name": "t", "kind": "position", "gains": [float("nan")]}],
+                             period=0.1)
+    with pytest.raises(ValueError, match="q has 3 values"):
+        controller.bench_step(np.zeros(3), [[0.7, 0.1, 0.4]], 1)
     with pytest.raises(nullspace.ControlError, match="finite|NaN"):
         controller.step(np.array([0, 0, 0, 0, np.nan, 0.0]), [[0.7, 0.1, 0.4]])
     with pytest.raises(nullspace.ScenarioError, match=r"duration"):
@@ -240,6 +252,15 @@ def test_a_measured_tool_pose_replaces_forward_kinematics() -> None:
     assert not np.allclose(shifted, from_kinematics)
     with pytest.raises(ValueError, match="measured_tool: expected a 4 x 4 pose"):
         controller.step(q, target, measured_tool=np.zeros(3))
+    # Nested lists are a pose too.
+    again, _ = controller.step(q, target, measured_tool=measured.tolist())
+    np.testing.assert_array_equal(again, shifted)
+    # A task naming the tip link is a task on that link: a measured tool pose would be ignored.
+    on_link = nullspace.Controller(
+        robot, [{"name": "tool", "kind": "position", "frame": "tool", "gains": [0.9]}],
+        period=0.1)
+    with pytest.raises(ValueError, match="no task is on the tool"):
+        on_link.step(q, target, measured_tool=measured)
 
 
 def test_targets_in_the_base_link() -> None:

@@ -57,10 +57,12 @@ def test_a_dask_cluster_gives_the_same_table(command_line_table: str) -> None:
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         assert len(client.scheduler_info()["workers"]) == 2
-        table = nullspace.sweep(SCENARIO, GRID, sets=SETS, client=client)
-        # Both workers took points: the sweep was distributed, not run on one.
-        who = client.run(lambda: __import__("os").getpid())
-        assert len(set(who.values())) == 2
+        with distributed.get_task_stream(client) as stream:
+            table = nullspace.sweep(SCENARIO, GRID, sets=SETS, client=client)
+        # Both workers ran points: the sweep was distributed, not run on one.
+        runs = [task for task in stream.data if task["key"].startswith("_row")]
+        assert len(runs) == 8
+        assert len({task["worker"] for task in runs}) == 2
     assert without_timing(table.csv) == without_timing(command_line_table)
     expected = without_timing(command_line_table)
     index = expected[0].index("position_violations")
@@ -72,3 +74,7 @@ def test_a_bad_point_is_an_error_naming_it() -> None:
         nullspace.sweep(SCENARIO, ["period=0.1;-1"], sets=SETS)
     with pytest.raises(ValueError, match="given twice"):
         nullspace.sweep(SCENARIO, ["period=0.1", "period=0.2"])
+    with pytest.raises(ValueError, match="separate values"):
+        nullspace.sweep(SCENARIO, {"plant": ["exact;euler"]})
+    with pytest.raises(TypeError, match="list of `KEY=VALUE`"):
+        nullspace.sweep(SCENARIO, ["period=0.1"], sets="duration=1")

@@ -19,25 +19,47 @@ use crate::errors::{ConfigError, config_error, control_error};
 use crate::report::PyStepReport;
 use crate::robot::{PyRobot, check_length};
 
-/// A measured tool pose: a 4 x 4 rigid transform.
+/// A measured tool pose: a 4 x 4 rigid transform (an array or nested lists).
 fn measured_pose(value: &Bound<'_, PyAny>) -> PyResult<Isometry3<f64>> {
-    let shape: Vec<usize> = value
-        .getattr("shape")
-        .and_then(|s| s.extract())
-        .unwrap_or_default();
+    let array = value
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (value, "float64"))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
     if shape != [4, 4] {
         return Err(PyValueError::new_err(format!(
             "measured_tool: expected a 4 x 4 pose, not an array of shape {shape:?}"
         )));
     }
-    Ok(target_of(value, || "measured_tool".to_string())?.0)
+    Ok(target_of(&array, || "measured_tool".to_string())?.0)
+}
+
+/// Whether some entry of `tasks` (dicts as `[[tasks]]` entries) is on the tool: a frame task
+/// without `frame`. `None` when they cannot be read as dicts (the build reports that).
+fn tasks_on_tool(tasks: &Bound<'_, PyAny>) -> Option<bool> {
+    let mut any = false;
+    for entry in tasks.try_iter().ok()? {
+        let entry = entry.ok()?;
+        let kind: String = entry.get_item("kind").ok()?.extract().ok()?;
+        let has_frame = entry.get_item("frame").is_ok();
+        any |= !has_frame && matches!(kind.as_str(), "position" | "orientation" | "pose");
+    }
+    Some(any)
+}
+
+/// Whether task `i` takes its targets from its config (a posture), so that `None` is its target.
+fn takes_no_target(controller: &TrackingController, i: usize) -> bool {
+    controller
+        .stacked_task(i)
+        .is_some_and(|(task, _)| task.kind() == "posture")
 }
 
 /// What errors of a controller's configuration are labelled with (in place of a file name).
 const LABEL: &str = "Controller";
 
 /// The tracking controller: tasks with priorities, objectives in their null space, limits and
-/// a solver, built once; `step` allocates nothing on the Rust side.
+/// a solver, built once; `step_command(..., out=)` allocates nothing on the Rust side. It belongs
+/// to the thread that made it (PyO3 refuses a call from another one).
 #[pyclass(name = "Controller", module = "nullspace", unsendable)]
 pub struct PyController {
     controller: TrackingController,
@@ -47,15 +69,14 @@ pub struct PyController {
     targets: Vec<TaskTarget>,
     /// Reused by every step: the coordinates.
     q: Vec<f64>,
+    /// Whether some task is on the tool (no `frame`), the frame a measured tool pose stands for;
+    /// `None` when not known (a scenario's controller).
+    tool_task: Option<bool>,
 }
 
 impl PyController {
     /// A controller assembled by the scenario code (`Scenario::assemble`).
-    pub fn from_controller(
-        py: Python<'_>,
-        controller: TrackingController,
-        robot: Py<PyRobot>,
-    ) -> Self {
+    pub fn from_controller(controller: TrackingController, robot: Py<PyRobot>) -> Self {
         let names = (0..controller.task_count())
             .map(|i| {
                 controller
@@ -63,13 +84,13 @@ impl PyController {
                     .map_or_else(String::new, |(t, _)| t.name().to_string())
             })
             .collect::<Vec<_>>();
-        let _ = py;
         PyController {
             targets: vec![TaskTarget::fixed(Isometry3::identity()); names.len()],
             controller,
             robot,
             names,
             q: Vec::new(),
+            tool_task: None,
         }
     }
 
@@ -101,6 +122,13 @@ impl PyController {
             given += 1;
             if i < count {
                 self.targets[i] = if item.is_none() {
+                    if !takes_no_target(&self.controller, i) {
+                        return Err(PyValueError::new_err(format!(
+                            "targets: task `{}` follows a target; None is for a task whose \
+                             targets are in its config (posture)",
+                            names[i]
+                        )));
+                    }
                     TaskTarget::fixed(Isometry3::identity())
                 } else {
                     let (now, next) = target_of(item, what(i))?;
@@ -135,11 +163,20 @@ impl PyController {
 
     /// Whether no task follows a target of the step (posture tasks only).
     fn all_targets_in_config(&self) -> bool {
-        (0..self.names.len()).all(|i| {
-            self.controller
-                .stacked_task(i)
-                .is_some_and(|(task, _)| task.kind() == "posture")
-        })
+        (0..self.names.len()).all(|i| takes_no_target(&self.controller, i))
+    }
+
+    /// Reads `q` into the reused buffer and checks its length.
+    fn read_q(&mut self, q: &Bound<'_, PyAny>) -> PyResult<()> {
+        read_vector(q, &mut self.q, "q")?;
+        let robot = &self.robot.get().robot;
+        check_length(
+            robot,
+            "q",
+            self.q.len(),
+            robot.nq(),
+            robot.coordinate_names(),
+        )
     }
 
     /// One step into the controller's own command, and its report when asked for.
@@ -152,17 +189,17 @@ impl PyController {
         report: bool,
     ) -> PyResult<Option<Py<PyStepReport>>> {
         self.read_targets(targets)?;
-        read_vector(q, &mut self.q, "q")?;
-        let robot = self.robot.get();
-        check_length(
-            &robot.robot,
-            "q",
-            self.q.len(),
-            robot.robot.nq(),
-            robot.robot.coordinate_names(),
-        )?;
+        self.read_q(q)?;
         let measured = match measured_tool {
-            Some(pose) if !pose.is_none() => Some(measured_pose(pose)?),
+            Some(pose) if !pose.is_none() => {
+                if self.tool_task == Some(false) {
+                    return Err(PyValueError::new_err(
+                        "measured_tool: no task is on the tool; a task on the tool has no \
+                         `frame` (one naming the tip link is a task on that link)",
+                    ));
+                }
+                Some(measured_pose(pose)?)
+            }
             _ => None,
         };
         let output = self
@@ -233,6 +270,13 @@ impl PyController {
         pseudo_inverse: Option<Bound<'_, PyAny>>,
         input_weights: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        if !(period.is_finite() && period > 0.0) {
+            return Err(ConfigError::new_err(format!(
+                "{LABEL}: field `period`: is {period}; give a positive, finite control period in \
+                 seconds"
+            )));
+        }
+        let tool_task = tasks_on_tool(&tasks);
         let model = robot.get().robot.clone();
         let spec = PyDict::new(py);
         // The parts of a scenario a controller has no use for get neutral values: one step of
@@ -259,6 +303,7 @@ impl PyController {
         }
         let json = py.import("json")?;
         let kwargs = PyDict::new(py);
+        kwargs.set_item("allow_nan", false)?;
         kwargs.set_item(
             "default",
             py.eval(
@@ -268,7 +313,12 @@ impl PyController {
             )?,
         )?;
         let text: String = json
-            .call_method("dumps", (spec,), Some(&kwargs))?
+            .call_method("dumps", (spec,), Some(&kwargs))
+            .map_err(|e| {
+                ConfigError::new_err(format!(
+                    "{LABEL}: a value cannot be read ({e}); every number must be finite"
+                ))
+            })?
             .extract()?;
         let value: toml::Value = serde_json::from_str(&text).map_err(|e| {
             ConfigError::new_err(format!(
@@ -282,7 +332,9 @@ impl PyController {
             })
             .map_err(config_error)?;
         let assembled = scenario.assemble().map_err(config_error)?;
-        Ok(Self::from_controller(py, assembled.controller, robot))
+        let mut controller = Self::from_controller(assembled.controller, robot);
+        controller.tool_task = tool_task;
+        Ok(controller)
     }
 
     /// The robot the controller steps.
@@ -373,7 +425,7 @@ impl PyController {
     ) -> PyResult<Vec<f64>> {
         let targets = targets.unwrap_or_else(|| PyList::empty(py).into_any());
         self.read_targets(&targets)?;
-        read_vector(&q, &mut self.q, "q")?;
+        self.read_q(&q)?;
         let mut durations = Vec::with_capacity(steps);
         for _ in 0..steps {
             let started = std::time::Instant::now();

@@ -1,5 +1,5 @@
-//! numpy in and out: coordinates and inputs as 1-D arrays (borrowed, not copied, when they are
-//! contiguous float64), poses as 4 x 4 homogeneous matrices, Jacobians as 6 x nv arrays.
+//! numpy in and out: coordinates and inputs as 1-D arrays (copied element by element, any
+//! strides, without registering a numpy borrow), poses as 4 x 4 homogeneous matrices, Jacobians as 6 x nv arrays.
 
 use nalgebra::{Isometry3, Matrix3, Matrix6xX, Rotation3, Translation3, UnitQuaternion};
 use numpy::ndarray::{Array2, Array3};
@@ -81,7 +81,8 @@ pub fn target_of(
         Err(_) => {
             let numpy = value.py().import("numpy")?;
             converted = numpy
-                .call_method1("asarray", (value, "float64"))?
+                .call_method1("asarray", (value, "float64"))
+                .map_err(|e| PyValueError::new_err(format!("{}: expected numbers ({e})", what())))?
                 .cast_into::<PyArrayDyn<f64>>()
                 .map_err(|_| {
                     PyValueError::new_err(format!("{}: expected an array of numbers", what()))

@@ -108,7 +108,6 @@ impl PyScenario {
     fn controller(&self, py: Python<'_>) -> PyResult<PyController> {
         let assembled = self.scenario.assemble().map_err(scenario_error)?;
         Ok(PyController::from_controller(
-            py,
             assembled.controller,
             self.robot.clone_ref(py),
         ))

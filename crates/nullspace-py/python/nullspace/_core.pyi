@@ -207,13 +207,14 @@ class TaskDict(TypedDict, total=False):
 
 _Target = Union[_ArrayLike, None]
 """A task's target: for a frame task a 4 x 4 pose, a 3-vector position or a (2, 4, 4) /
-(2, 3) pair `(h_d(k), h_d(k+1))` (one value means a target that does not move); None for a
-task whose targets are in its config (posture)."""
+(2, 3) pair `(h_d(k), h_d(k+1))` (one value means a target that does not move); None only for
+a task whose targets are in its config (posture): any other task refuses it."""
 
 @final
 class Controller:
     """The tracking controller: tasks with priorities, objectives in their null space, limits
-    and a solver, built once; `step` allocates nothing on the Rust side.
+    and a solver, built once; `step_command(..., out=)` allocates nothing on the Rust side. A
+    controller belongs to the thread that made it (a call from another thread raises).
 
     Every argument but `robot` and `period` takes the same data as the same section of a
     scenario file (docs/scenario-format.md): `tasks` as `[[tasks]]`, `objectives` as

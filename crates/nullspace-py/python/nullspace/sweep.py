@@ -28,6 +28,11 @@ Grid = Union[Mapping[str, Sequence[Any]], Sequence[str]]
 def _literal(value: Any) -> str:
     """A grid value as the command line writes it: strings as given, numbers and lists as TOML."""
     if isinstance(value, str):
+        if ";" in value or ("," in value and not value.lstrip().startswith(("[", "{", '"', "'"))):
+            raise ValueError(
+                f"grid value {value!r}: `;` and a `,` outside brackets separate values; "
+                "give each value as its own list entry"
+            )
         return value
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -94,7 +99,10 @@ def sweep(
     its workers, each a scenario run in Rust; the scenario file (and the robot it names) must be
     readable at the same path on every worker. Without it they run here, one after another.
     """
-    path = os.fspath(scenario)
+    if isinstance(sets, str):
+        raise TypeError("sets: give a list of `KEY=VALUE` strings, not one string")
+    # Workers resolve paths against their own working directory: send an absolute one.
+    path = os.path.abspath(os.fspath(scenario))
     arguments = grid_arguments(grid)
     header = _core.sweep_header(arguments)
     count = len(_core.sweep_points(arguments))

@@ -165,6 +165,14 @@ def run_closed_loop(
     # A pose task's rows are x y z rx ry rz, unless `axes` kept only some of them (then which
     # rows are which is not known here, and no orientation error is given).
     has_orientation = kind in POSE_KINDS and logged.shape[1] == 6
+    # Position rows first only for these kinds with all their rows; any other first task has
+    # no position error to report.
+    has_position = kind in ("position", *POSE_KINDS) and logged.shape[1] in (3, 6)
+    if not has_position:
+        raise ValueError(
+            f"the first task `{logged_name}` ({kind}) has no position rows to follow; "
+            "run_closed_loop reports the tracking error of a position, pose or relative_pose task"
+        )
     return ClosedLoopResult(
         t=t,
         q=q_log,

@@ -131,6 +131,10 @@ def coordinate_addresses(model: Any, robot: "Robot") -> tuple[IndexArray, IndexA
             f"robot `{robot.name}` has {robot.nq} coordinates, the model maps {len(names)}"
         )
     ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) for name in names]
+    missing = [name for name, i in zip(names, ids) if i < 0]
+    if missing:
+        # mj_name2id's -1 would silently index the last joint.
+        raise ValueError(f"the MuJoCo model has no joint {', '.join(missing)} of robot `{robot.name}`")
     return (
         np.array([model.jnt_qposadr[i] for i in ids], dtype=int),
         np.array([model.jnt_dofadr[i] for i in ids], dtype=int),
