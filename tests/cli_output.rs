@@ -1,6 +1,6 @@
 //! Output folders are all or nothing, also when runs write into one folder at once: each
 //! finished folder holds one run's complete output, a failing run deletes nothing of another's,
-//! and a folder that is not ours is never replaced.
+//! a folder without our marker is never written, and a file our marker does not list is kept.
 
 mod support;
 
@@ -75,43 +75,74 @@ fn concurrent_runs_into_one_folder_each_leave_one_complete_output() {
 }
 
 #[test]
-fn an_earlier_output_with_clashing_entries_is_replaced_whole() {
+fn a_rerun_replaces_its_own_files_and_keeps_the_users() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("exp1");
-    fs::create_dir_all(out.join("trajectory.csv")).unwrap();
-    fs::write(out.join("summary.json"), "{}").unwrap();
-    fs::write(out.join("stale.png"), "old").unwrap();
-    let status = spawn(&out, &["duration=1".into()])
-        .wait_with_output()
-        .unwrap();
-    assert!(
-        status.status.success(),
-        "{}",
-        String::from_utf8_lossy(&status.stderr)
-    );
-    assert_one_complete_run(&out);
-    assert!(!out.join("stale.png").exists());
+    for duration in ["1", "2"] {
+        let status = spawn(&out, &[format!("duration={duration}")])
+            .wait_with_output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        assert_one_complete_run(&out);
+        fs::write(out.join("notes.txt"), "n").unwrap();
+    }
+    assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "n");
+    let summary: Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"], 20);
 }
 
 #[test]
-fn compare_replaces_an_earlier_comparison_whole() {
+fn compare_replaces_an_earlier_comparison_and_keeps_the_users_files() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("cmp");
-    fs::create_dir_all(out.join("comparison.md")).unwrap();
-    fs::write(out.join("comparison.json"), "{}").unwrap();
-    let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
-        .args(["compare", "--no-plots", "--set", "duration=1", "--out"])
-        .arg(&out)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    for round in 0..2 {
+        let output = Command::new(env!("CARGO_BIN_EXE_nullspace"))
+            .args(["compare", "--no-plots", "--set", "duration=1", "--out"])
+            .arg(&out)
+            .current_dir(ROOT)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        assert!(out.join("comparison.md").is_file());
+        assert_one_complete_run(&out.join("qp"));
+        if round == 0 {
+            fs::write(out.join("qp/remark.txt"), "mine").unwrap();
+        }
+    }
+    assert_eq!(
+        fs::read_to_string(out.join("qp/remark.txt")).unwrap(),
+        "mine"
     );
-    assert!(out.join("comparison.md").is_file());
-    assert_one_complete_run(&out.join("qp"));
+}
+
+#[test]
+fn a_folder_with_a_summary_but_no_marker_is_not_ours() {
+    let dir = tempfile::tempdir().unwrap();
+    fs::write(dir.path().join("summary.json"), "{}").unwrap();
+    fs::write(dir.path().join("thesis.tex"), "x").unwrap();
+    let output = spawn(dir.path(), &["duration=1".into()])
+        .wait_with_output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(stderr.contains("no .nullspace-output marker"), "{stderr}");
+    assert_eq!(
+        fs::read_to_string(dir.path().join("summary.json")).unwrap(),
+        "{}"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("thesis.tex")).unwrap(),
+        "x"
+    );
 }
 
 #[test]
@@ -123,7 +154,7 @@ fn a_folder_that_is_not_an_output_is_refused_and_left_alone() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(!output.status.success());
-    assert!(stderr.contains("not an output folder"), "{stderr}");
+    assert!(stderr.contains("nullspace did not write"), "{stderr}");
     let names: Vec<_> = fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name())
