@@ -12,7 +12,7 @@ fn missing_scenario_file() {
     let case = Case::new();
     assert_mentions(
         &case.fails(&["run", "nope.toml"]),
-        &["nope.toml", "No such file"],
+        &["nope.toml", "no such file"],
     );
 }
 
@@ -20,10 +20,10 @@ fn missing_scenario_file() {
 fn missing_robot_files() {
     let case = Case::new();
     fs::remove_file(case.path("akasha.urdf")).unwrap();
-    assert_mentions(&case.run_fails(), &["akasha.urdf", "No such file"]);
+    assert_mentions(&case.run_fails(), &["akasha.urdf", "no such file"]);
     assert_mentions(
         &case.fails(&["check", "missing.toml"]),
-        &["missing.toml", "No such file"],
+        &["missing.toml", "no such file"],
     );
 }
 

@@ -1,5 +1,5 @@
-//! Fuzzing of every loader of user input: URDF, robot manifest, scenario and trajectory
-//! expressions. Inputs are random mutations of the shipped files (byte flips, deletions,
+//! Fuzzing of every loader of user input: URDF, SRDF, meshes (STL, OBJ, COLLADA), robot
+//! manifest, scenario and trajectory expressions. Inputs are random mutations of the shipped files (byte flips, deletions,
 //! duplications, interesting tokens) and random bytes; each case must return Ok or a typed
 //! error — never panic, abort or hang.
 //!
@@ -14,7 +14,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 use nullspace_cli::scenario::Scenario;
-use nullspace_kinematics::{BaseKind, Robot, UrdfDocument};
+use nullspace_kinematics::{BaseKind, MeshPoints, Robot, SrdfDocument, UrdfDocument};
 use nullspace_sim::{TimeExpression, evaluate_constant};
 
 const ROBOTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots");
@@ -123,6 +123,8 @@ fn random_bytes(rng: &mut Rng) -> Vec<u8> {
 #[derive(Debug, Clone, Copy)]
 enum Target {
     Urdf,
+    Srdf,
+    Mesh,
     Manifest,
     ManifestUrdf,
     Scenario,
@@ -149,8 +151,15 @@ impl Corpus {
             let mut names: Vec<String> = fs::read_dir(&folder)
                 .unwrap()
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .filter(|n| n.ends_with(".urdf") || n.ends_with(".toml"))
+                .filter(|n| [".urdf", ".toml", ".srdf"].iter().any(|e| n.ends_with(e)))
                 .collect();
+            if let Ok(meshes) = fs::read_dir(folder.join("meshes")) {
+                names.extend(
+                    meshes
+                        .map(|e| format!("meshes/{}", e.unwrap().file_name().to_string_lossy()))
+                        .filter(|n| is_mesh(n)),
+                );
+            }
             names.sort();
             for name in names {
                 let text = fs::read(folder.join(&name)).unwrap();
@@ -184,6 +193,12 @@ impl Corpus {
 
 fn is_urdf(name: &str) -> bool {
     name.ends_with(".urdf")
+}
+fn is_srdf(name: &str) -> bool {
+    name.ends_with(".srdf")
+}
+fn is_mesh(name: &str) -> bool {
+    [".stl", ".obj", ".dae"].iter().any(|e| name.ends_with(e))
 }
 fn is_manifest(name: &str) -> bool {
     name == "robot.toml"
@@ -239,6 +254,17 @@ fn feed(target: Target, bytes: &[u8], folder: &Path, name: &str, scratch: &Path)
                 }
             }
             reached
+        }
+        Target::Srdf => match SrdfDocument::parse(&String::from_utf8_lossy(bytes), name) {
+            Ok(_) => "parsed",
+            Err(_) => "refused",
+        },
+        Target::Mesh => {
+            let scale = [1.0, 1e-3, 1e155][bytes.len() % 3];
+            match MeshPoints::parse(bytes, name.as_ref(), [scale; 3]) {
+                Ok(_) => "parsed",
+                Err(_) => "refused",
+            }
         }
         Target::Manifest | Target::ManifestUrdf => {
             let path = stage(scratch, folder, name, bytes);
@@ -301,7 +327,18 @@ fn loaders_survive_mutated_and_random_inputs() {
     let urdfs = corpus.of(is_urdf);
     let manifests = corpus.of(is_manifest);
     let scenarios = corpus.of(is_scenario);
-    assert!(!urdfs.is_empty() && !manifests.is_empty() && !scenarios.is_empty());
+    let srdfs = corpus.of(is_srdf);
+    let meshes = corpus.of(is_mesh);
+    for kind in [&urdfs, &manifests, &scenarios, &srdfs, &meshes] {
+        assert!(!kind.is_empty());
+    }
+    // Every mesh format is in the corpus.
+    for format in [".stl", ".obj", ".dae"] {
+        assert!(
+            meshes.iter().any(|(_, name, _)| name.ends_with(format)),
+            "{format}"
+        );
+    }
     let scratch = tempfile::tempdir().unwrap();
     let mut rng = Rng(seed);
     let mut failures = Vec::new();
@@ -311,6 +348,9 @@ fn loaders_survive_mutated_and_random_inputs() {
         let target = *rng.pick(&[
             Target::Urdf,
             Target::Urdf,
+            Target::Srdf,
+            Target::Mesh,
+            Target::Mesh,
             Target::Manifest,
             Target::ManifestUrdf,
             Target::Scenario,
@@ -320,6 +360,8 @@ fn loaders_survive_mutated_and_random_inputs() {
         ]);
         let (folder, name, original) = match target {
             Target::Urdf | Target::ManifestUrdf => rng.pick(&urdfs),
+            Target::Srdf => rng.pick(&srdfs),
+            Target::Mesh => rng.pick(&meshes),
             Target::Manifest => rng.pick(&manifests),
             Target::Scenario => rng.pick(&scenarios),
             Target::Expression => &urdfs[0],

@@ -9,14 +9,9 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum KinematicsError {
-    /// A file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Io {
-        /// The file that could not be read.
-        path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
-    },
+    /// A file could not be read: missing, not a regular file, too large, not text.
+    #[error("cannot read {0}")]
+    File(#[from] crate::FileError),
     /// urdf-rs rejected the URDF (malformed XML or a missing required element).
     #[error("cannot parse URDF {}: {message}", path.display())]
     UrdfParse {
@@ -272,6 +267,16 @@ pub enum MeshProblem {
         /// The package named.
         package: String,
     },
+    /// A `package://` or `model://` name without a package, or with `..`, `.` or a root in it,
+    /// which would reach outside the package's folder.
+    #[error(
+        "`{scheme}://PACKAGE/FILE` must name a package and a file inside it (no `..`, `.` or \
+         leading `/`)"
+    )]
+    OutsidePackage {
+        /// The scheme.
+        scheme: String,
+    },
     /// A URI scheme other than `package://`, `model://` and `file://`.
     #[error(
         "unsupported URI scheme `{scheme}://` (package://, model://, file:// and paths are read)"
@@ -314,12 +319,41 @@ pub enum MeshProblem {
         /// `no vertices` or `a non-finite vertex`.
         what: &'static str,
     },
+    /// A scaled vertex lies farther than [`MAX_MESH_COORDINATE`](crate::MAX_MESH_COORDINATE)
+    /// from the mesh's frame.
+    #[error(
+        "{}: at scale [{}], a vertex lies {} m from the mesh's frame, beyond the {} m a collision \
+         shape may reach; check the scale (a mesh in millimetres takes 0.001)",
+        path.display(), scale.map(nullspace_fmt::Number).map(|n| n.to_string()).join(" "),
+        nullspace_fmt::Number(*coordinate), nullspace_fmt::Number(crate::MAX_MESH_COORDINATE)
+    )]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// The scale applied.
+        scale: [f64; 3],
+        /// The coordinate out of range.
+        coordinate: f64,
+    },
     /// The `scale` attribute is not three positive, finite numbers.
     #[error("scale [{} {} {}] must be three positive, finite numbers", scale[0], scale[1], scale[2])]
     InvalidScale {
         /// The scale as read.
         scale: [f64; 3],
     },
+}
+
+impl MeshProblem {
+    /// A mesh file that could not be read.
+    pub(crate) fn unreadable(err: &crate::FileError) -> Self {
+        let path = err.path().to_path_buf();
+        let text = err.to_string();
+        let message = text
+            .strip_prefix(&format!("{}: ", path.display()))
+            .unwrap_or(&text)
+            .to_string();
+        MeshProblem::Unreadable { path, message }
+    }
 }
 
 fn paths(tried: &[PathBuf]) -> String {

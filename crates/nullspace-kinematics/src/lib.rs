@@ -29,6 +29,7 @@ mod base;
 mod chain;
 mod data;
 mod error;
+mod files;
 mod geometry;
 #[cfg(feature = "urdf")]
 mod manifest;
@@ -44,6 +45,10 @@ pub use akasha::{AkashaDimensions, AkashaModel};
 pub use base::BaseKind;
 pub use chain::{Chain, ChainLink, Joint, JointKind};
 pub use error::{KinematicsError, MeshIssue, MeshProblem, XmlProblem};
+pub use files::{
+    FileError, MAX_MESH_BYTES, MAX_TEXT_BYTES, MAX_URDF_BYTES, check_regular_file, read_bytes,
+    read_text,
+};
 pub use geometry::{CollisionShape, MeshPoints, Primitive, ShapeSource};
 #[cfg(feature = "urdf")]
 pub use manifest::{
@@ -54,7 +59,8 @@ pub use robot::Robot;
 pub use self_collision::{PairExclusion, SelfCollision};
 #[cfg(feature = "urdf")]
 pub use urdf::{
-    CollisionGeometry, DisabledPair, MAX_XML_DEPTH, MeshOptions, SrdfDocument, UrdfDocument,
+    CollisionGeometry, DisabledPair, MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshOptions, SrdfDocument,
+    UrdfDocument,
 };
 pub use warning::LoadWarning;
 pub use wheels::{DifferentialDrive, WheelsSpec};

@@ -216,10 +216,7 @@ impl RobotManifest {
     /// Reads a manifest; relative paths inside it are resolved against its folder.
     pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read_text(path, crate::MAX_TEXT_BYTES, "a robot manifest")?;
         let mut manifest: RobotManifest =
             toml::from_str(&text).map_err(|err| KinematicsError::Manifest {
                 path: path.to_path_buf(),

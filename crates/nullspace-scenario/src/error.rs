@@ -9,14 +9,9 @@ use nullspace_sim::SimError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ScenarioError {
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
+    /// The scenario file could not be read: missing, not a regular file, too large, not text.
+    #[error(transparent)]
+    File(#[from] nullspace_kinematics::FileError),
     /// The scenario is not valid TOML.
     #[error("{}: invalid TOML: {message}", path.display())]
     Toml {

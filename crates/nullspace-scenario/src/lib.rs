@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 use nullspace_control::ControlError;
 use nullspace_control::TrackingController;
-use nullspace_kinematics::{KinematicModel, Robot};
+use nullspace_kinematics::{KinematicModel, MAX_TEXT_BYTES, Robot};
 use nullspace_sim::{PlantKind, SimError, Simulation, TargetFrame, Trajectory, step_count};
 use nullspace_solvers::{ClarabelQp, PseudoInverse, RedundancySolver, SolverError};
 
@@ -65,6 +65,8 @@ pub struct Scenario {
     obstacles: Vec<nullspace_objectives::Obstacle>,
     /// Where the tasks' targets come from.
     targets: Targets,
+    /// The file's contents as read.
+    text: String,
 }
 
 /// Where a scenario's tasks take their targets from.
@@ -111,10 +113,7 @@ impl Scenario {
     /// Reads `path`, applies `--set` overrides, and validates everything that can be checked
     /// before running (the robot is loaded).
     pub fn load(path: &Path, sets: &[String]) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = nullspace_kinematics::read_text(path, MAX_TEXT_BYTES, "a scenario")?;
         let mut table: toml::Table = toml::from_str(&text).map_err(|e| ScenarioError::Toml {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
@@ -130,7 +129,15 @@ impl Scenario {
             spec.base_link.as_deref(),
             spec.tip_link.as_deref(),
         )?);
-        Self::from_parts(path, spec, robot, Targets::Trajectories)
+        let mut scenario = Self::from_parts(path, spec, robot, Targets::Trajectories)?;
+        scenario.text = text;
+        Ok(scenario)
+    }
+
+    /// The scenario file's contents as read, before overrides (empty for a scenario built
+    /// with [`Scenario::from_parts`]).
+    pub fn text(&self) -> &str {
+        &self.text
     }
 
     /// A scenario from its contents and a robot already loaded, checked as [`Scenario::load`]
@@ -196,6 +203,7 @@ impl Scenario {
             solver,
             obstacles,
             targets,
+            text: String::new(),
         })
     }
 

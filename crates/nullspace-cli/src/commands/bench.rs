@@ -94,10 +94,9 @@ fn is_scenario(path: &Path) -> Result<bool, CliError> {
     {
         return Ok(false);
     }
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text =
+        nullspace_kinematics::read_text(path, nullspace_kinematics::MAX_TEXT_BYTES, "a scenario")
+            .map_err(nullspace_kinematics::KinematicsError::from)?;
     Ok(toml::from_str::<toml::Table>(&text).is_ok_and(|t| t.contains_key("robot")))
 }
 

@@ -72,7 +72,7 @@ pub fn result(
     summary: Summary,
     log: SimulationLog,
 ) -> RunResult {
-    let mut scenario_text = std::fs::read_to_string(&scenario.path).unwrap_or_default();
+    let mut scenario_text = scenario.text().to_string();
     for assignment in sets {
         scenario_text.push_str(&format!("\n# --set {assignment}"));
     }

@@ -9,7 +9,45 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 
-use crate::{MeshPoints, MeshProblem};
+use super::xml_depth::first_too_deep;
+use crate::{MAX_XML_DEPTH, MeshPoints, MeshProblem};
+
+/// The farthest a scaled mesh vertex may lie from its frame (m): beyond it a scale is a
+/// mistake (or overflowed), and the hull's arithmetic, which squares coordinates, would be too.
+pub const MAX_MESH_COORDINATE: f64 = 1e6;
+
+/// The bytes of an STL file as mesh-loader must see them, told binary from ASCII as coal,
+/// assimp and MuJoCo tell them: binary when the size is the one its triangle count gives
+/// (84 + 50 per triangle), even if the free-text header starts with `solid`; ASCII when the
+/// text starts with `solid`; otherwise a binary file whose count disagrees with its size.
+fn stl_for_the_loader(bytes: &[u8]) -> Result<std::borrow::Cow<'_, [u8]>, String> {
+    let count = bytes
+        .get(80..84)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as u64);
+    let binary = count.is_some_and(|n| 84 + 50 * n == bytes.len() as u64);
+    let starts_solid = bytes.trim_ascii_start().starts_with(b"solid");
+    if binary && starts_solid {
+        // mesh-loader reads any file starting `solid` as ASCII: blank the header it ignores.
+        let mut copy = bytes.to_vec();
+        copy[..80].fill(b' ');
+        return Ok(copy.into());
+    }
+    if binary || starts_solid {
+        return Ok(bytes.into());
+    }
+    match count {
+        Some(n) => Err(format!(
+            "a binary STL whose header counts {n} triangles, which take 84 + 50 x {n} = {} \
+             bytes, but the file has {} bytes (truncated, or not an STL)",
+            84 + 50 * n,
+            bytes.len()
+        )),
+        None => Err(format!(
+            "{} bytes: too short for a binary STL (at least 84) and not ASCII (`solid ...`)",
+            bytes.len()
+        )),
+    }
+}
 
 /// Where mesh files are looked for, and what to do when one cannot be used.
 ///
@@ -67,6 +105,16 @@ impl MeshOptions {
             match scheme {
                 "package" | "model" => {
                     let (package, file) = rest.split_once('/').unwrap_or((rest, ""));
+                    let leaves = |part: &str| {
+                        Path::new(part)
+                            .components()
+                            .any(|c| !matches!(c, std::path::Component::Normal(_)))
+                    };
+                    if package.is_empty() || leaves(package) || leaves(file) {
+                        return Err(MeshProblem::OutsidePackage {
+                            scheme: scheme.to_string(),
+                        });
+                    }
                     if self.search_paths.is_empty() {
                         return Err(MeshProblem::NoSearchPath {
                             package: package.to_string(),
@@ -89,8 +137,19 @@ impl MeshOptions {
         } else {
             tried.extend(self.plain(filename, urdf_dir));
         }
-        match tried.iter().find(|p| p.is_file()) {
-            Some(found) => Ok(found.clone()),
+        if let Some(found) = tried.iter().find(|p| p.is_file()) {
+            return Ok(found.clone());
+        }
+        // Something that is there but is no regular file (a folder, a device, a link loop)
+        // says what it is rather than "no such file".
+        let unusable = tried
+            .iter()
+            .find_map(|p| match crate::check_regular_file(p) {
+                Err(crate::FileError::NotFound { .. }) | Ok(()) => None,
+                Err(e) => Some(e),
+            });
+        match unusable {
+            Some(err) => Err(MeshProblem::unreadable(&err)),
             None => Err(MeshProblem::NotFound { tried }),
         }
     }
@@ -109,11 +168,11 @@ impl MeshOptions {
 impl MeshPoints {
     /// Reads the vertices of the mesh file at `path` (STL, OBJ or COLLADA, by extension) and
     /// multiplies them by `scale` per axis.
+    ///
+    /// The file must be a regular file of at most [`MAX_MESH_BYTES`](crate::MAX_MESH_BYTES).
     pub fn read(path: &Path, scale: [f64; 3]) -> Result<Self, MeshProblem> {
-        let bytes = std::fs::read(path).map_err(|err| MeshProblem::Unreadable {
-            path: path.to_path_buf(),
-            message: err.to_string(),
-        })?;
+        let bytes = crate::read_bytes(path, crate::MAX_MESH_BYTES, "a mesh")
+            .map_err(|err| MeshProblem::unreadable(&err))?;
         MeshPoints::parse(&bytes, path, scale)
     }
 
@@ -154,6 +213,23 @@ impl MeshPoints {
             format,
             message,
         };
+        let stl;
+        let bytes = match format {
+            "STL" => {
+                stl = stl_for_the_loader(bytes).map_err(corrupt)?;
+                stl.as_ref()
+            }
+            "COLLADA" => {
+                if let Some((line, column)) = first_too_deep(bytes, MAX_XML_DEPTH) {
+                    return Err(corrupt(format!(
+                        "line {line}, column {column}: elements nest more than {MAX_XML_DEPTH} \
+                         levels deep (the COLLADA reader recurses once per level)"
+                    )));
+                }
+                bytes
+            }
+            _ => bytes,
+        };
         // mesh-loader returns errors for malformed files; the guard keeps a bug of its on some
         // input from becoming a panic of ours.
         let parsed = std::panic::catch_unwind(|| {
@@ -180,10 +256,17 @@ impl MeshPoints {
                 f64::from(vertex[1]) * scale[1],
                 f64::from(vertex[2]) * scale[2],
             );
-            if !p.iter().all(|x| x.is_finite()) {
+            if !vertex.iter().all(|x| x.is_finite()) {
                 return Err(MeshProblem::NoGeometry {
                     path: path.to_path_buf(),
                     what: "a non-finite vertex",
+                });
+            }
+            if let Some(far) = p.iter().find(|x| !(x.abs() <= MAX_MESH_COORDINATE)) {
+                return Err(MeshProblem::OutOfRange {
+                    path: path.to_path_buf(),
+                    scale,
+                    coordinate: *far,
                 });
             }
             // +0.0 for -0.0, so that equal points have equal bits.

@@ -17,10 +17,11 @@ mod mesh;
 mod srdf;
 mod tree;
 pub(crate) mod validate;
+mod xml_depth;
 mod xml_scan;
 
 pub use collision::CollisionGeometry;
-pub use mesh::MeshOptions;
+pub use mesh::{MAX_MESH_COORDINATE, MeshOptions};
 pub use srdf::{DisabledPair, SrdfDocument};
 pub use xml_scan::MAX_XML_DEPTH;
 
@@ -37,10 +38,7 @@ impl UrdfDocument {
     /// Reads and parses a URDF file.
     pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read_text(path, crate::MAX_URDF_BYTES, "a URDF")?;
         Self::parse(&text, path)
     }
 

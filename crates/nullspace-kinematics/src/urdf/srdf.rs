@@ -6,7 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::KinematicsError;
+use super::xml_depth::first_too_deep;
+use crate::{KinematicsError, MAX_XML_DEPTH};
 
 /// One `<disable_collisions>` entry of an SRDF.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -45,10 +46,7 @@ impl SrdfDocument {
     /// Reads and parses an SRDF file.
     pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read_text(path, crate::MAX_TEXT_BYTES, "an SRDF")?;
         Self::parse(&text, path)
     }
 
@@ -63,6 +61,17 @@ impl SrdfDocument {
             column: pos.col,
             message,
         };
+        if let Some((line, column)) = first_too_deep(text.as_bytes(), MAX_XML_DEPTH) {
+            return Err(KinematicsError::Srdf {
+                path,
+                line,
+                column,
+                message: format!(
+                    "elements nest more than {MAX_XML_DEPTH} levels deep (the XML reader recurses \
+                     once per level; real SRDFs nest fewer than 5)"
+                ),
+            });
+        }
         let doc = roxmltree::Document::parse(text).map_err(|e| error(e.pos(), e.to_string()))?;
         let root = doc.root_element();
         if root.tag_name().name() != "robot" {

@@ -12,6 +12,7 @@ use nullspace_kinematics::{
 };
 use proptest::prelude::*;
 
+mod bounds;
 mod files;
 
 use files::{ascii_stl, binary_stl, cuboid, dae, obj};
