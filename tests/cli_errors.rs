@@ -249,7 +249,7 @@ fn unknown_fields_names_and_overrides() {
     );
     assert_mentions(
         &case.fails(&["run", "experiment1.toml", "--solver", "magic"]),
-        &["field `solver`", "unknown solver `magic`"],
+        &["--solver", "`magic` is not a solver"],
     );
     assert_mentions(
         &case.fails(&["run", "experiment1.toml", "--set", "period.x=1"]),
@@ -366,7 +366,7 @@ fn bad_solver_settings_and_compare_failures_leave_nothing() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
-        !output.status.success() && stderr.contains("unknown solver `simplex`"),
+        !output.status.success() && stderr.contains("--solvers: `simplex` is not a solver"),
         "{stderr}"
     );
     assert!(

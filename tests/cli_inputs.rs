@@ -89,9 +89,10 @@ fn a_tool_1e160_m_away_ends_in_bounded_time_and_the_summary_says_it_never_moved(
             serde_json::from_str(&fs::read_to_string(case.path("o/summary.json")).unwrap())
                 .unwrap();
         assert_eq!(summary["robot_moved"], false);
-        // Infinite metrics read as printed (`inf`), not as JSON null.
-        assert_eq!(summary["tracking_error"]["max"], "inf");
-        assert!(out.contains("max inf m"), "{out}");
+        // The error is 1e160 m: its norm is representable, so it is not `inf`.
+        let max = summary["tracking_error"]["max"].as_f64().unwrap();
+        assert!((max / 1e160 - 1.0).abs() < 1e-9, "{max}");
+        assert!(out.contains("max 1e160 m"), "{out}");
     }
 }
 

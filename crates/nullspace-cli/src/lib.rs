@@ -132,7 +132,8 @@ pub enum Command {
         /// Override a scenario field, as for run.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// About how long each solver (scenario) or case (robot) is timed, in seconds.
+        /// About how long each solver (scenario) or case (robot) is timed, in seconds (at
+        /// most 3600).
         #[arg(long, default_value_t = 3.0)]
         seconds: f64,
         /// Print one JSON object with the same figures.
@@ -159,12 +160,15 @@ pub enum Command {
         /// Output folder (default: `out/<scenario name>-sweep`).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Threads (default: the available cores).
+        /// Threads (default, and at most: the available cores).
         #[arg(long)]
         jobs: Option<usize>,
         /// Also write each point's figures and report.html.
         #[arg(long)]
         plots: bool,
+        /// The most points the grid may have (default 1000).
+        #[arg(long)]
+        max_points: Option<usize>,
     },
 }
 
@@ -236,6 +240,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
             out,
             jobs,
             plots,
+            max_points,
         } => commands::sweep::sweep(&commands::sweep::SweepOptions {
             scenario,
             grid,
@@ -243,6 +248,7 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
             out,
             jobs,
             plots,
+            max_points,
         }),
     }
 }

@@ -10,7 +10,8 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(err) => {
-            eprintln!("error: {err}");
+            // A message quoting a value quotes all of it: keep each line readable.
+            eprintln!("error: {}", nullspace_fmt::cap_lines(&err.to_string()));
             ExitCode::FAILURE
         }
     }

@@ -18,7 +18,7 @@ pub enum ControlError {
     #[error(transparent)]
     Objective(#[from] ObjectiveError),
     /// The control period is not a positive finite number.
-    #[error("period T0 is {0}; it must be a positive, finite number of seconds")]
+    #[error("period T0 is {}; it must be a positive, finite number of seconds", nullspace_fmt::Number(*.0))]
     InvalidPeriod(f64),
     /// The task has more rows than the robot has inputs: it cannot be tracked.
     #[error(
@@ -38,7 +38,8 @@ pub enum ControlError {
     },
     /// An input weight is not finite or so small that `1/w` overflows.
     #[error(
-        "input weight of `{input}` is {value}; it must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite"
+        "input weight of `{input}` is {}; it must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite",
+        nullspace_fmt::Number(*.value)
     )]
     InvalidWeight {
         /// The input.
@@ -47,7 +48,7 @@ pub enum ControlError {
         value: f64,
     },
     /// A tracking gain is outside (0, 1).
-    #[error("task gain {index} is {value}; every gain w_i must satisfy 0 < w_i < 1")]
+    #[error("task gain {index} is {}; every gain w_i must satisfy 0 < w_i < 1", nullspace_fmt::Number(*.value))]
     InvalidGain {
         /// Which gain.
         index: usize,
@@ -65,7 +66,7 @@ pub enum ControlError {
         found: usize,
     },
     /// A numeric parameter is outside its range.
-    #[error("{field} is {value}; {expected}")]
+    #[error("{field} is {}; {expected}", nullspace_fmt::Number(*.value))]
     InvalidParameter {
         /// Field.
         field: &'static str,

@@ -21,6 +21,6 @@ mod task;
 pub use controller::TrackingController;
 pub use error::ControlError;
 pub use fallback::{Fallback, scale_into_bounds};
-pub use stack::{StackEntry, TaskStatus};
+pub use stack::{MAX_TASK_NAME, StackEntry, TaskStatus, check_task_name};
 pub use step::StepOutput;
 pub use task::{Task, TaskKind};

@@ -3,7 +3,7 @@
 use nalgebra::DVector;
 use nullspace_objectives::tasks::{Task, TaskRows, TaskTarget};
 use nullspace_objectives::{ObjectiveError, StepContext};
-use nullspace_solvers::{LEVEL_TOLERANCE, MAX_LEVELS, SolveReport, VelocityProblem};
+use nullspace_solvers::{LEVEL_TOLERANCE, MAX_LEVELS, MIN_WEIGHT, SolveReport, VelocityProblem};
 
 use crate::ControlError;
 
@@ -91,6 +91,43 @@ pub(crate) struct TaskStack {
     pub(crate) rows: usize,
 }
 
+/// What a task's weight and each row weight must be: their inverse must not overflow.
+const WEIGHTS_ARE: &str =
+    "weights must be finite and at least 2.2250738585072014e-308 (the smallest normal number)";
+
+fn usable_weight(w: f64) -> bool {
+    w.is_finite() && w >= MIN_WEIGHT
+}
+
+/// The longest task name.
+pub const MAX_TASK_NAME: usize = 64;
+
+/// Whether `name` can name a task: it names the columns `e.<name>.<axis>` of `trajectory.csv`,
+/// the keys of `summary.json`'s `tasks` and the figures `task_<name>_error`, so it is 1 to
+/// [`MAX_TASK_NAME`] ASCII letters, digits, `_` and `-`.
+///
+/// ```
+/// use nullspace_control::check_task_name;
+/// assert!(check_task_name("left_arm-2").is_ok());
+/// for bad in ["", "a,b", "tool.x", "my task", "é"] {
+///     assert!(check_task_name(bad).is_err(), "{bad:?}");
+/// }
+/// ```
+pub fn check_task_name(name: &str) -> Result<(), String> {
+    let allowed = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if name.is_empty() {
+        return Err("has an empty name; give it one (it names its columns and figures)".into());
+    }
+    if name.len() > MAX_TASK_NAME || !name.chars().all(allowed) {
+        return Err(format!(
+            "name `{}` is not allowed: a task name is 1 to {MAX_TASK_NAME} ASCII letters, digits, \
+             `_` and `-` (it names the columns `e.<name>.<axis>`, summary keys and figures)",
+            name.chars().take(MAX_TASK_NAME + 8).collect::<String>()
+        ));
+    }
+    Ok(())
+}
+
 impl TaskStack {
     pub(crate) fn new(entries: Vec<StackEntry>, nv: usize) -> Result<Self, ControlError> {
         if entries.is_empty() {
@@ -105,11 +142,21 @@ impl TaskStack {
                     message: "priority is 0; levels count from 1 (the highest)".into(),
                 });
             }
-            if !(entry.weight > 0.0 && entry.weight.is_finite()) {
+            if let Err(message) = check_task_name(name) {
                 return Err(ControlError::InvalidTask {
                     index,
                     task: name.into(),
-                    message: format!("weight is {}; it must be positive and finite", entry.weight),
+                    message,
+                });
+            }
+            if !usable_weight(entry.weight) {
+                return Err(ControlError::InvalidTask {
+                    index,
+                    task: name.into(),
+                    message: format!(
+                        "weight is {}; {WEIGHTS_ARE}",
+                        nullspace_fmt::Number(entry.weight)
+                    ),
                 });
             }
             let rows = entry.task.rows();
@@ -123,15 +170,14 @@ impl TaskStack {
                     ),
                 });
             }
-            if let Some(w) = entry
-                .row_weights
-                .iter()
-                .find(|w| !(**w > 0.0 && w.is_finite()))
-            {
+            if let Some(w) = entry.row_weights.iter().find(|w| !usable_weight(**w)) {
                 return Err(ControlError::InvalidTask {
                     index,
                     task: name.into(),
-                    message: format!("a row weight is {w}; each must be positive and finite"),
+                    message: format!(
+                        "a row weight is {}; {WEIGHTS_ARE}",
+                        nullspace_fmt::Number(*w)
+                    ),
                 });
             }
             if entry.task.rows() == 0 {

@@ -1,12 +1,15 @@
-//! Numbers as people read them: in error messages, printed summaries and figure notes.
+//! Numbers and parser messages as people read them: in error messages, printed summaries and
+//! figure notes.
 //!
 //! Rust's `{}` writes an `f64` in full positional notation, so `1e-320` becomes a 0, a point
-//! and 319 more digits, and `1e200` a 201-digit integer. [`Number`] writes the same shortest
-//! round-trip digits, but in scientific notation outside `[1e-5, 1e16)`; [`Significant`] rounds
-//! to a number of significant digits the same way.
+//! and 319 more digits, and `1e200` a 201-digit integer. `trajectory.csv` writes its numbers
+//! with [`Number`] too. [`Number`] writes the same shortest
+//! round-trip digits, but in scientific notation outside `[1e-7, 1e16)`; [`Significant`] rounds
+//! to a number of significant digits the same way, and [`Fixed`] to a number of decimals with
+//! the same escape for huge values.
 //!
 //! ```
-//! use nullspace_fmt::{Number, Significant};
+//! use nullspace_fmt::{Fixed, Number, Significant};
 //! assert_eq!(Number(0.25).to_string(), "0.25");
 //! assert_eq!(Number(-3.0).to_string(), "-3");
 //! assert_eq!(Number(1e-320).to_string(), "1e-320");
@@ -15,18 +18,24 @@
 //! assert_eq!(Significant(1234.5678, 4).to_string(), "1235");
 //! assert_eq!(Significant(0.0012345, 3).to_string(), "0.00123");
 //! assert_eq!(Significant(1.24e200, 3).to_string(), "1.24e200");
+//! assert_eq!(Fixed(0.004221, 4).to_string(), "0.0042");
+//! assert_eq!(Fixed(1.24e200, 4).to_string(), "1.24e200");
 //! ```
 
 #![warn(missing_docs)]
 
 use std::fmt;
 
-/// Magnitudes written positionally: `[1e-5, 1e16)`, and zero.
+mod messages;
+
+pub use messages::{EXCERPT, MAX_LINE, cap_lines, parse_error_at, plain_message};
+
+/// Magnitudes written positionally: `[1e-7, 1e16)`, and zero.
 fn positional(x: f64) -> bool {
-    x == 0.0 || (1e-5..1e16).contains(&x.abs())
+    x == 0.0 || (1e-7..1e16).contains(&x.abs())
 }
 
-/// An `f64` in its shortest round-trip digits: positional for magnitudes in `[1e-5, 1e16)`,
+/// An `f64` in its shortest round-trip digits: positional for magnitudes in `[1e-7, 1e16)`,
 /// scientific (`1e-320`, `1.5e200`) otherwise; `inf`, `-inf`, `NaN` as Rust writes them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Number(pub f64);
@@ -43,7 +52,7 @@ impl fmt::Display for Number {
 }
 
 /// An `f64` rounded to `.1` significant digits (at least 1), trailing zeros after the point
-/// dropped: positional for magnitudes in `[1e-5, 1e16)`, scientific otherwise.
+/// dropped: positional for magnitudes in `[1e-7, 1e16)`, scientific otherwise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Significant(pub f64, pub usize);
 
@@ -75,6 +84,22 @@ impl fmt::Display for Significant {
     }
 }
 
+/// An `f64` with `.1` decimals as `{:.N}` writes it, for magnitudes below 1e9; larger ones
+/// (where `{:.N}` writes hundreds of digits) with 5 significant digits, as [`Significant`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fixed(pub f64, pub usize);
+
+impl fmt::Display for Fixed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (x, decimals) = (self.0, self.1);
+        if x.is_finite() && x.abs() >= 1e9 {
+            write!(f, "{}", Significant(x, 5))
+        } else {
+            write!(f, "{x:.decimals$}")
+        }
+    }
+}
+
 /// `1.2300` as `1.23`, `5.000` as `5`; integers unchanged.
 fn trim_zeros(text: &str) -> &str {
     if text.contains('.') {
@@ -91,11 +116,11 @@ mod tests {
 
     #[test]
     fn ordinary_numbers_read_as_rust_writes_them() {
-        for x in [0.0, 1.0, -1.0, 0.1, 2.8, 1e-5, 123456.789, 1e15, -0.5] {
+        for x in [0.0, 1.0, -1.0, 0.1, 2.8, 1e-5, 1e-7, 123456.789, 1e15, -0.5] {
             assert_eq!(Number(x).to_string(), x.to_string());
         }
         assert_eq!(Number(1e16).to_string(), "1e16");
-        assert_eq!(Number(-2.5e-6).to_string(), "-2.5e-6");
+        assert_eq!(Number(-2.5e-8).to_string(), "-2.5e-8");
         assert_eq!(Number(f64::NAN).to_string(), "NaN");
     }
 
@@ -105,10 +130,20 @@ mod tests {
         assert_eq!(Significant(0.2011, 4).to_string(), "0.2011");
         assert_eq!(Significant(9.9996, 4).to_string(), "10");
         assert_eq!(Significant(2.0, 4).to_string(), "2");
-        assert_eq!(Significant(-0.00001, 2).to_string(), "-0.00001");
+        assert_eq!(Significant(-0.0000001, 2).to_string(), "-0.0000001");
         assert_eq!(Significant(-1e-9, 2).to_string(), "-1e-9");
         assert_eq!(Significant(-0.0, 3).to_string(), "0");
         assert_eq!(Significant(5.0e20, 3).to_string(), "5e20");
+    }
+
+    #[test]
+    fn fixed_decimals_up_to_a_billion() {
+        assert_eq!(Fixed(2.0, 3).to_string(), "2.000");
+        assert_eq!(Fixed(999_999_999.0, 1).to_string(), "999999999.0");
+        assert_eq!(Fixed(1e9, 1).to_string(), "1000000000");
+        assert_eq!(Fixed(-3e12, 4).to_string(), "-3000000000000");
+        assert_eq!(Fixed(-3.14159e20, 4).to_string(), "-3.1416e20");
+        assert_eq!(Fixed(f64::INFINITY, 4).to_string(), "inf");
     }
 
     proptest! {

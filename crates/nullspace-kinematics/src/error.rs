@@ -154,7 +154,7 @@ pub enum KinematicsError {
         message: String,
     },
     /// A numeric field is NaN, infinite where a finite value is needed, or out of its range.
-    #[error("{context}: field `{field}` is {value}, {expected}")]
+    #[error("{context}: field `{field}` is {}, {expected}", nullspace_fmt::Number(*.value))]
     InvalidValue {
         /// Where the value comes from (file, joint).
         context: String,
@@ -216,7 +216,7 @@ pub enum KinematicsError {
     #[error("{0}")]
     Mesh(Box<MeshIssue>),
     /// A state vector contains NaN or infinity.
-    #[error("{what}[{index}] (`{name}`) is {value}; kinematics needs finite values")]
+    #[error("{what}[{index}] (`{name}`) is {}; kinematics needs finite values", nullspace_fmt::Number(*.value))]
     NonFinite {
         /// Which vector.
         what: &'static str,
@@ -345,6 +345,7 @@ pub enum MeshProblem {
 
 impl MeshProblem {
     /// A mesh file that could not be read.
+    #[cfg(feature = "urdf")]
     pub(crate) fn unreadable(err: &crate::FileError) -> Self {
         let path = err.path().to_path_buf();
         let text = err.to_string();

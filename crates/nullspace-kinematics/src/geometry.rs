@@ -7,6 +7,10 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
+/// The farthest a scaled mesh vertex may lie from its frame (m): beyond it a scale is a
+/// mistake (or overflowed), and the hull's arithmetic, which squares coordinates, would be too.
+pub const MAX_MESH_COORDINATE: f64 = 1e6;
+
 /// A collision primitive in URDF's conventions: cylinders and capsules along the local z axis,
 /// centred on the origin; boxes given by full side lengths; meshes as the scaled vertices of
 /// their file, which the collision layer (`nullspace-objectives`) turns into a convex hull.

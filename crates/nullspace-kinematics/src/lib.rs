@@ -49,7 +49,7 @@ pub use files::{
     FileError, MAX_MESH_BYTES, MAX_TEXT_BYTES, MAX_URDF_BYTES, check_regular_file, read_bytes,
     read_text,
 };
-pub use geometry::{CollisionShape, MeshPoints, Primitive, ShapeSource};
+pub use geometry::{CollisionShape, MAX_MESH_COORDINATE, MeshPoints, Primitive, ShapeSource};
 #[cfg(feature = "urdf")]
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
@@ -59,8 +59,7 @@ pub use robot::Robot;
 pub use self_collision::{PairExclusion, SelfCollision};
 #[cfg(feature = "urdf")]
 pub use urdf::{
-    CollisionGeometry, DisabledPair, MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshOptions, SrdfDocument,
-    UrdfDocument,
+    CollisionGeometry, DisabledPair, MAX_XML_DEPTH, MeshOptions, SrdfDocument, UrdfDocument,
 };
 pub use warning::LoadWarning;
 pub use wheels::{DifferentialDrive, WheelsSpec};

@@ -220,7 +220,11 @@ impl RobotManifest {
         let mut manifest: RobotManifest =
             toml::from_str(&text).map_err(|err| KinematicsError::Manifest {
                 path: path.to_path_buf(),
-                message: err.to_string().trim_end().to_string(),
+                message: nullspace_fmt::parse_error_at(
+                    &text,
+                    err.span().map(|s| s.start),
+                    err.message(),
+                ),
             })?;
         if manifest.urdf.is_relative() {
             let folder = path.parent().unwrap_or_else(|| Path::new("."));

@@ -13,13 +13,21 @@ use crate::Objective;
 use crate::{Limit, ObjectiveError};
 
 /// A number, or an expression string such as `"-29*pi/36"` or `"1e-5"`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Scalar {
     /// A plain number.
     Number(f64),
     /// An expression (constants `pi`, `tau`), evaluated by [`BuildContext::scalar`].
     Expression(String),
+}
+
+impl<'de> Deserialize<'de> for Scalar {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        Ok(match crate::de::number_or_text(deserializer)? {
+            crate::de::NumberOr::Number(x) => Scalar::Number(x),
+            crate::de::NumberOr::Other(text) => Scalar::Expression(text),
+        })
+    }
 }
 
 /// Evaluates a constant expression, or says what is wrong with it.
@@ -87,7 +95,10 @@ pub fn finite(x: f64, field: &str) -> Result<f64, ObjectiveError> {
     } else {
         Err(ObjectiveError::Config {
             field: field.into(),
-            message: format!("is {x}; it must be a finite number"),
+            message: format!(
+                "is {}; it must be a finite number",
+                nullspace_fmt::Number(x)
+            ),
         })
     }
 }
@@ -98,7 +109,7 @@ pub(crate) fn as_field(e: ObjectiveError, field: &str) -> ObjectiveError {
     let message = match e {
         ObjectiveError::InvalidParameter {
             value, expected, ..
-        } => format!("is {value}; {expected}"),
+        } => format!("is {}; {expected}", nullspace_fmt::Number(value)),
         ObjectiveError::Config { message, .. } => message,
         other => other.to_string(),
     };

@@ -25,6 +25,7 @@
 mod collision;
 mod config;
 mod context;
+pub mod de;
 pub mod limits;
 mod objectives;
 pub mod tasks;
@@ -76,7 +77,7 @@ pub enum ObjectiveError {
         known: String,
     },
     /// A gain or target is NaN or infinite.
-    #[error("objective `{objective}`: {field} is {value}; it must be finite")]
+    #[error("objective `{objective}`: {field} is {}; it must be finite", nullspace_fmt::Number(*.value))]
     NonFinite {
         /// The objective.
         objective: String,
@@ -86,7 +87,7 @@ pub enum ObjectiveError {
         value: f64,
     },
     /// An obstacle has a non-finite pose or a size that is not positive.
-    #[error("obstacle `{obstacle}`: {field} is {value}; sizes must be positive and poses finite")]
+    #[error("obstacle `{obstacle}`: {field} is {}; sizes must be positive and poses finite", nullspace_fmt::Number(*.value))]
     InvalidObstacle {
         /// The obstacle.
         obstacle: String,
@@ -120,7 +121,7 @@ pub enum ObjectiveError {
         message: String,
     },
     /// A parameter is outside its range.
-    #[error("objective `{objective}`: {field} is {value}; {expected}")]
+    #[error("objective `{objective}`: {field} is {}; {expected}", nullspace_fmt::Number(*.value))]
     InvalidParameter {
         /// The objective.
         objective: String,
@@ -132,8 +133,8 @@ pub enum ObjectiveError {
         expected: &'static str,
     },
     /// A field of an objective's config is wrong (`field` is relative to the entry, e.g.
-    /// `targets.q2`).
-    #[error("{field}: {message}")]
+    /// `targets.q2`; empty when the entry as a whole is).
+    #[error("{}{message}", if field.is_empty() { String::new() } else { format!("{field}: ") })]
     Config {
         /// The field.
         field: String,

@@ -192,17 +192,21 @@ impl PyRunResult {
     /// `trajectory.csv` by column: one float64 array per column, in the file's order.
     #[getter]
     fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let mut lines = self.trajectory_csv.lines();
-        let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+        // Read as CSV: a column named after a joint `a,b` is quoted.
+        let mut reader = csv::Reader::from_reader(self.trajectory_csv.as_bytes());
+        let header: Vec<String> = reader
+            .headers()
+            .map(|h| h.iter().map(str::to_string).collect())
+            .unwrap_or_default();
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-        for line in lines {
-            for (column, cell) in columns.iter_mut().zip(line.split(',')) {
+        for record in reader.records().flatten() {
+            for (column, cell) in columns.iter_mut().zip(record.iter()) {
                 column.push(cell.trim().parse().unwrap_or(f64::NAN));
             }
         }
         let dict = PyDict::new(py);
         for (name, column) in header.iter().zip(columns) {
-            dict.set_item(*name, column.into_pyarray(py))?;
+            dict.set_item(name, column.into_pyarray(py))?;
         }
         Ok(dict)
     }

@@ -4,7 +4,9 @@
 use std::path::PathBuf;
 
 use nullspace_scenario::Scenario;
-use nullspace_scenario::sweep::{Axis, assignments, csv_header, csv_row, parse_grid, points};
+use nullspace_scenario::sweep::{
+    Axis, assignments, csv_header, csv_row, parse_grid, point, point_count,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -19,11 +21,25 @@ fn axes(grid: &[String]) -> PyResult<Vec<Axis>> {
 #[pyfunction]
 pub fn sweep_points(grid: Vec<String>) -> PyResult<Vec<Vec<String>>> {
     let axes = axes(&grid)?;
-    Ok(points(&axes)
-        .iter()
-        .map(|point| assignments(&[], &axes, point))
+    let count = point_count(&axes);
+    if count > MAX_LISTED_POINTS {
+        return Err(PyValueError::new_err(format!(
+            "grid: {} points, more than the {MAX_LISTED_POINTS} a sweep lists",
+            if count == usize::MAX {
+                "too many".to_string()
+            } else {
+                count.to_string()
+            }
+        )));
+    }
+    Ok((0..count)
+        .filter_map(|i| point(&axes, i))
+        .map(|point| assignments(&[], &axes, &point))
         .collect())
 }
+
+/// The most points [`sweep_points`] lists.
+const MAX_LISTED_POINTS: usize = 1_000_000;
 
 /// The header line of `sweep.csv` for `grid`.
 #[pyfunction]
@@ -43,13 +59,13 @@ pub fn sweep_row(
     sets: Vec<String>,
 ) -> PyResult<String> {
     let axes = axes(&grid)?;
-    let grid_points = points(&axes);
-    let count = grid_points.len();
-    let point = grid_points.get(index).ok_or_else(|| {
+    let count = point_count(&axes);
+    let point = point(&axes, index).ok_or_else(|| {
         PyValueError::new_err(format!(
             "point {index} is outside the grid of {count} points"
         ))
     })?;
+    let point = point.as_slice();
     let values: Vec<String> = axes
         .iter()
         .zip(point)

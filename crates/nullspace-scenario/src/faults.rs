@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::de::{NumberOr, number_or};
 use nullspace_sim::Faults;
 use nullspace_sim::SimError;
 use serde::Deserialize;
@@ -15,8 +16,8 @@ use crate::ScenarioError;
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FaultsSpec {
-    /// Seed of every random draw.
-    #[serde(default)]
+    /// Seed of every random draw: a whole number from 0 to 2^63 - 1 (TOML's integers).
+    #[serde(default, deserialize_with = "seed")]
     pub seed: u64,
     /// Noise standard deviation on `q`: one value for every coordinate, or by coordinate name.
     pub q_noise: Option<PerName>,
@@ -37,9 +38,29 @@ pub struct FaultsSpec {
     pub slip: Option<Slip>,
 }
 
+/// A seed as TOML can write it: a whole number from 0 to `i64::MAX`.
+fn seed<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<u64, D::Error> {
+    struct Seed;
+    impl serde::de::Visitor<'_> for Seed {
+        type Value = u64;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a whole number from 0 to 9223372036854775807 (TOML's largest integer)")
+        }
+
+        fn visit_i64<E: serde::de::Error>(self, x: i64) -> Result<u64, E> {
+            u64::try_from(x).map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(x), &self))
+        }
+
+        fn visit_u64<E: serde::de::Error>(self, x: u64) -> Result<u64, E> {
+            Ok(x)
+        }
+    }
+    deserializer.deserialize_any(Seed)
+}
+
 /// One value for all, or values by name.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum PerName {
     /// The same value everywhere.
     All(f64),
@@ -47,9 +68,21 @@ pub enum PerName {
     Named(BTreeMap<String, f64>),
 }
 
+impl<'de> Deserialize<'de> for PerName {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let form = number_or(
+            deserializer,
+            "a number, or a table of numbers by coordinate name",
+        )?;
+        Ok(match form {
+            NumberOr::Number(x) => PerName::All(x),
+            NumberOr::Other(named) => PerName::Named(named),
+        })
+    }
+}
+
 /// One value for all three axes, or one per axis.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum PerAxis {
     /// The same value on x, y and z.
     All(f64),
@@ -57,21 +90,48 @@ pub enum PerAxis {
     Axes([f64; 3]),
 }
 
+impl<'de> Deserialize<'de> for PerAxis {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let form = number_or(deserializer, "a number, or an array [x, y, z] of numbers")?;
+        Ok(match form {
+            NumberOr::Number(x) => PerAxis::All(x),
+            NumberOr::Other(axes) => PerAxis::Axes(axes),
+        })
+    }
+}
+
 /// Fractions of the unicycle inputs lost.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum Slip {
     /// The same fraction of `u` and `w`.
     Both(f64),
     /// Per input; an input not given does not slip.
     Inputs {
         /// Fraction of `u` lost.
-        #[serde(default)]
         u: f64,
         /// Fraction of `w` lost.
-        #[serde(default)]
         w: f64,
     },
+}
+
+/// The table form of [`Slip`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SlipInputs {
+    #[serde(default)]
+    u: f64,
+    #[serde(default)]
+    w: f64,
+}
+
+impl<'de> Deserialize<'de> for Slip {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let form = number_or(deserializer, "a number, or a table { u = .., w = .. }")?;
+        Ok(match form {
+            NumberOr::Number(x) => Slip::Both(x),
+            NumberOr::Other(SlipInputs { u, w }) => Slip::Inputs { u, w },
+        })
+    }
 }
 
 /// The faults `spec` describes for `model`; every error names its `faults.*` field.

@@ -116,7 +116,7 @@ impl Scenario {
         let text = nullspace_kinematics::read_text(path, MAX_TEXT_BYTES, "a scenario")?;
         let mut table: toml::Table = toml::from_str(&text).map_err(|e| ScenarioError::Toml {
             path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
+            message: nullspace_fmt::parse_error_at(&text, e.span().map(|s| s.start), e.message()),
         })?;
         for assignment in sets {
             overrides::apply(&mut table, assignment)?;
@@ -356,7 +356,7 @@ impl Scenario {
             return Err(ScenarioError::field(
                 &self.path,
                 format!("qp.{field}"),
-                format!("is {value}; {expected}"),
+                format!("is {}; {expected}", nullspace_fmt::Number(value)),
             ));
         }
         // `qp.method` picks the dense active set (the default) or Clarabel.
@@ -382,13 +382,28 @@ pub struct Assembled {
     pub collision: Option<Arc<nullspace_objectives::CollisionModel>>,
 }
 
+/// Keys that moved, and where to: refused with a pointer to their new place.
+const MOVED: [(&str, &str); 1] = [(
+    "limits.position_gain",
+    "`[limits.position] gain = ...` (the same value)",
+)];
+
 /// Scenario contents from a TOML (or JSON) value, an error naming `path` and the field.
 pub fn spec_from_value(path: &Path, value: toml::Value) -> Result<ScenarioFile, ScenarioError> {
+    for (old, new) in MOVED {
+        let mut at = Some(&value);
+        for key in old.split('.') {
+            at = at.and_then(|v| v.get(key));
+        }
+        if at.is_some() {
+            return Err(ScenarioError::field(path, old, format!("moved to {new}")));
+        }
+    }
     serde_path_to_error::deserialize(value).map_err(|e| {
         let field = e.path().to_string();
         // toml repeats the path on a second line; the first line says it all.
         let message = e.inner().to_string();
-        let message = message.lines().next().unwrap_or_default().to_string();
+        let message = nullspace_fmt::plain_message(message.lines().next().unwrap_or_default());
         ScenarioError::field(
             path,
             if field == "." {

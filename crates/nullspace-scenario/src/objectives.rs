@@ -92,6 +92,9 @@ pub(super) fn read_obstacles(
         let mesh = MeshPoints::read(&mesh_path, scale).map_err(|problem| {
             // Every problem but the scale's names the mesh file already.
             match problem {
+                MeshProblem::OutOfRange { .. } => {
+                    ScenarioError::field(path, field("scale"), problem)
+                }
                 MeshProblem::InvalidScale { .. } => ScenarioError::field(
                     path,
                     field("scale"),

@@ -7,6 +7,7 @@ use nullspace_sim::Actuator;
 use nullspace_solvers::{Damping, QpSettings};
 use serde::Deserialize;
 
+use nullspace_objectives::de::{NumberOr, number_or};
 pub use nullspace_objectives::{LimitSpecs, ObjectiveSpec, ObstacleConfig, Scalar};
 
 /// The scenario file as written.
@@ -129,13 +130,25 @@ fn default_priority() -> usize {
 }
 
 /// A task's `weight`: one value for the task, or one per row (after `axes`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum TaskWeight {
     /// The same weight on every row.
     One(f64),
     /// One weight per row.
     PerRow(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for TaskWeight {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let form = number_or(
+            deserializer,
+            "a number, or an array of numbers (one per row)",
+        )?;
+        Ok(match form {
+            NumberOr::Number(w) => TaskWeight::One(w),
+            NumberOr::Other(w) => TaskWeight::PerRow(w),
+        })
+    }
 }
 
 impl Default for TaskWeight {

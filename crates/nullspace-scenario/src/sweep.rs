@@ -68,22 +68,35 @@ pub fn parse_axis(text: &str) -> Result<Axis, GridError> {
     Ok(Axis { key, values })
 }
 
-/// Every point of the grid: one value index per axis, the first axis varying slowest.
-pub fn points(axes: &[Axis]) -> Vec<Vec<usize>> {
-    let mut points = vec![Vec::new()];
-    for axis in axes {
-        points = points
-            .into_iter()
-            .flat_map(|p| {
-                (0..axis.values.len()).map(move |i| {
-                    let mut p = p.clone();
-                    p.push(i);
-                    p
-                })
-            })
-            .collect();
+/// How many points the grid has (the product of its axes' lengths), saturating at
+/// `usize::MAX`.
+pub fn point_count(axes: &[Axis]) -> usize {
+    axes.iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .unwrap_or(usize::MAX)
+}
+
+/// Point `index` of the grid: one value index per axis, the first axis varying slowest;
+/// `None` past the last point.
+pub fn point(axes: &[Axis], index: usize) -> Option<Vec<usize>> {
+    if index >= point_count(axes) {
+        return None;
     }
-    points
+    let mut rest = index;
+    let mut point = vec![0; axes.len()];
+    for (slot, axis) in point.iter_mut().zip(axes).rev() {
+        *slot = rest % axis.values.len();
+        rest /= axis.values.len();
+    }
+    Some(point)
+}
+
+/// Every point of the grid, in index order ([`point`]); the caller bounds the grid's size
+/// ([`point_count`]) first.
+pub fn points(axes: &[Axis]) -> Vec<Vec<usize>> {
+    (0..point_count(axes))
+        .map_while(|i| point(axes, i))
+        .collect()
 }
 
 /// Every key of a grid (`KEY=V1;V2;...` each), refused when empty or when a key repeats.
@@ -188,15 +201,6 @@ pub const COLUMNS: &[Column] = &[
     },
 ];
 
-/// A CSV field, quoted when it holds a comma, a quote or a line break.
-fn field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
-}
-
 /// `sweep.csv`: `point,folder,<keys>,<metrics>`, one row per point in index order; numbers as
 /// `summary.json` has them (shortest round-trip decimals), empty when not defined.
 pub fn csv<'a>(
@@ -211,25 +215,36 @@ pub fn csv<'a>(
     out
 }
 
+/// One CSV line (with its line break), fields quoted where they need it.
+fn csv_line(fields: impl IntoIterator<Item = String>) -> String {
+    let mut out = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    let fields: Vec<String> = fields.into_iter().collect();
+    // Writing to memory cannot fail.
+    let _ = out.write_record(&fields);
+    String::from_utf8(out.into_inner().unwrap_or_default()).unwrap_or_default()
+}
+
 /// The header line of `sweep.csv` (with its line break).
 pub fn csv_header(axes: &[Axis]) -> String {
     let mut header = vec!["point".to_string(), "folder".to_string()];
-    header.extend(axes.iter().map(|a| field(&a.key)));
+    header.extend(axes.iter().map(|a| a.key.clone()));
     header.extend(COLUMNS.iter().map(|c| c.name.to_string()));
-    header.join(",") + "\n"
+    csv_line(header)
 }
 
 /// Line `index` of `sweep.csv` among `count` points (with its line break): the point's grid
 /// `values` and the metrics of its run.
 pub fn csv_row(index: usize, count: usize, values: &[String], summary: &Summary) -> String {
     let mut row = vec![index.to_string(), folder(index, count)];
-    row.extend(values.iter().map(|v| field(v)));
+    row.extend(values.iter().cloned());
     row.extend(
         COLUMNS
             .iter()
             .map(|c| (c.value)(summary).map_or(String::new(), |v| v.to_string())),
     );
-    row.join(",") + "\n"
+    csv_line(row)
 }
 
 #[cfg(test)]
@@ -258,6 +273,10 @@ mod tests {
         assert_eq!(grid[1], [0, 1]);
         assert_eq!(grid[3], [1, 0]);
         assert_eq!(folder(7, 1000), "point-007");
+        assert_eq!(point(&axes, 5), Some(vec![1, 2]));
+        assert_eq!(point(&axes, 6), None);
+        let huge: Vec<Axis> = (0..50).map(|_| parse_axis("a=1;2;3").unwrap()).collect();
+        assert_eq!(point_count(&huge), usize::MAX);
         assert_eq!(folder(7, 1001), "point-0007");
     }
 }

@@ -53,10 +53,8 @@ impl Scenario {
                 let model: Arc<dyn KinematicModel> = self.robot.clone();
                 let controller = TrackingController::new(model, tool, self.spec.period, solver)
                     .map_err(|e| match e {
-                        ControlError::TaskTooLarge { .. } => {
-                            ScenarioError::field(path, "task.kind", e)
-                        }
-                        other => ScenarioError::field(path, "period", other),
+                        ControlError::InvalidPeriod(_) => ScenarioError::field(path, "period", e),
+                        other => ScenarioError::field(path, "task.kind", other),
                     })?;
                 let axes: &[&str] = match kind {
                     TaskKind::Position => &["x", "y", "z"],
@@ -123,7 +121,8 @@ impl Scenario {
             ControlError::InvalidTask { index, .. } => {
                 ScenarioError::field(path, format!("tasks[{index}]"), &e)
             }
-            _ => ScenarioError::field(path, "period", e),
+            ControlError::InvalidPeriod(_) => ScenarioError::field(path, "period", e),
+            _ => ScenarioError::field(path, "tasks", e),
         })?;
         Ok((controller, trajectories))
     }

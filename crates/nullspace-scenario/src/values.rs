@@ -99,7 +99,10 @@ pub(super) fn finite(path: &Path, field: &str, x: f64) -> Result<f64, ScenarioEr
         Err(ScenarioError::field(
             path,
             field,
-            format!("is {x}; it must be a finite number"),
+            format!(
+                "is {}; it must be a finite number",
+                nullspace_fmt::Number(x)
+            ),
         ))
     }
 }
@@ -111,7 +114,10 @@ pub(super) fn positive_finite(path: &Path, field: &str, x: f64) -> Result<f64, S
         Err(ScenarioError::field(
             path,
             field,
-            format!("is {x}; it must be a positive, finite number"),
+            format!(
+                "is {}; it must be a positive, finite number",
+                nullspace_fmt::Number(x)
+            ),
         ))
     }
 }

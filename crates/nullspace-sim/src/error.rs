@@ -14,12 +14,12 @@ pub enum SimError {
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
     /// A duration is negative, NaN or infinite.
-    #[error("duration is {0}; it must be a finite, non-negative number of seconds")]
+    #[error("duration is {}; it must be a finite, non-negative number of seconds", nullspace_fmt::Number(*.0))]
     InvalidDuration(f64),
     /// A run would take more control steps than allowed (each is logged in memory).
     #[error(
         "duration {} s at period T0 = {} s is {} control steps, more than the maximum of {max_steps}; shorten the run, lengthen the period, or raise `max_steps`",
-        Readable(*.duration), Readable(*.period), Readable(*.steps)
+        nullspace_fmt::Number(*.duration), nullspace_fmt::Number(*.period), nullspace_fmt::Number(*.steps)
     )]
     TooManySteps {
         /// Duration asked for (s).
@@ -31,6 +31,20 @@ pub enum SimError {
         /// The maximum in force.
         max_steps: usize,
     },
+    /// A run's log would take more memory than a run may use.
+    #[error(
+        "{steps} control steps would log about {} in memory (with trajectory.csv), more than the \
+         {} a run may use (MAX_LOG_BYTES); shorten the run or lengthen the period",
+        gibibytes(*.bytes), gibibytes(*.max)
+    )]
+    LogTooLarge {
+        /// The run's steps.
+        steps: usize,
+        /// The estimate, in bytes.
+        bytes: u64,
+        /// The cap, in bytes.
+        max: u64,
+    },
     /// An expression (a trajectory axis, a constant) could not be parsed or evaluated.
     #[error("{field}: {message}")]
     Expression {
@@ -40,7 +54,7 @@ pub enum SimError {
         message: String,
     },
     /// A trajectory produced NaN or infinity.
-    #[error("trajectory {axis} is {value} at t = {t} s; trajectories must stay finite")]
+    #[error("trajectory {axis} is {} at t = {} s; trajectories must stay finite", nullspace_fmt::Number(*.value), nullspace_fmt::Number(*.t))]
     NonFiniteTarget {
         /// The axis.
         axis: &'static str,
@@ -89,7 +103,7 @@ pub enum SimError {
         message: String,
     },
     /// A numeric parameter of the harness is outside its range.
-    #[error("{field} is {value}; {expected}")]
+    #[error("{field} is {}; {expected}", nullspace_fmt::Number(*.value))]
     InvalidParameter {
         /// Field.
         field: &'static str,
@@ -106,18 +120,9 @@ impl From<ControlError> for SimError {
     }
 }
 
-/// A number as a person reads it, and as `trajectory.csv` writes it: Rust's shortest
-/// round-trip form, plain in the usual range (1e-7 to 1e16) and with an exponent outside it
-/// (`1e-300`, not three hundred zeros).
-pub(crate) struct Readable(pub(crate) f64);
-
-impl std::fmt::Display for Readable {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let x = self.0;
-        if x == 0.0 || !x.is_finite() || (1e-7..1e16).contains(&x.abs()) {
-            write!(f, "{x}")
-        } else {
-            write!(f, "{x:e}")
-        }
-    }
+fn gibibytes(bytes: u64) -> String {
+    format!(
+        "{} GiB",
+        nullspace_fmt::Significant(bytes as f64 / f64::from(1u32 << 30), 3)
+    )
 }

@@ -162,7 +162,7 @@ pub fn evaluate_constant(source: &str, field: &str) -> Result<f64, SimError> {
     if !value.is_finite() {
         return Err(SimError::Expression {
             field: field.to_string(),
-            message: format!("`{source}` evaluates to {value}"),
+            message: format!("`{source}` evaluates to {}", nullspace_fmt::Number(value)),
         });
     }
     Ok(value)

@@ -16,6 +16,7 @@ mod expression;
 mod faults;
 mod log;
 mod metrics;
+mod norm;
 mod plant;
 mod simulation;
 mod target_frame;
@@ -30,8 +31,9 @@ pub use metrics::{
     AccelerationStats, Clearance, ErrorStats, FaultStats, LIMIT_TOLERANCE, LimitStats, Metrics,
     MinMean, Relaxation, SelfClearanceStats, TaskMetrics, Timing, real, real_or_null,
 };
+pub use norm::{euclidean_norm, root_mean_square};
 pub use plant::{Actuator, Plant, PlantKind};
-pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, Simulation, step_count};
+pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, MAX_LOG_BYTES, Simulation, step_count};
 pub use target_frame::TargetFrame;
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
 pub use units::{task_axis_unit, task_error_unit};

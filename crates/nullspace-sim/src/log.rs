@@ -180,6 +180,16 @@ impl SimulationLog {
         }
     }
 
+    /// About how many bytes the log of `rows` rows of a robot with `nq` coordinates and `nv`
+    /// inputs, with stack tasks of `task_rows` rows in all, takes with its `trajectory.csv`
+    /// text, counting every optional column: 24 bytes per value (8 logged, about 16 written).
+    pub fn memory_estimate(nq: usize, nv: usize, task_rows: usize, rows: usize) -> u64 {
+        let columns = 2 * (nq + nv) + task_rows + 32;
+        (columns as u64)
+            .saturating_mul(24)
+            .saturating_mul(rows as u64)
+    }
+
     /// Keeps the optional columns of `extra` (room for the rows reserved by [`new`](Self::new))
     /// and records the faults injected.
     pub fn with_extra(mut self, extra: ExtraColumns, faults: Option<Faults>) -> Self {
@@ -324,8 +334,7 @@ impl SimulationLog {
 
     /// Norm of the position error at row `k`.
     pub fn position_error(&self, k: usize) -> f64 {
-        let e = &self.error[k];
-        (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt()
+        crate::euclidean_norm(self.error[k][..3].iter().copied())
     }
 
     /// Wheel speeds `(left, right)` (rad/s) of the command at row `k`.
@@ -336,8 +345,7 @@ impl SimulationLog {
 
     /// Norm of the orientation error (radians) at row `k`.
     pub fn orientation_error(&self, k: usize) -> f64 {
-        let e = &self.error[k];
-        (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt()
+        crate::euclidean_norm(self.error[k][3..].iter().copied())
     }
 
     /// Writes `trajectory.csv`: `t`, `q.*`, `v.*`, `h.*`, `hd.*`, `e.*` (and `e.rx e.ry e.rz`
@@ -347,7 +355,13 @@ impl SimulationLog {
     /// that the standard columns keep their places, and last `wheel.left wheel.right` (rad/s)
     /// for a base with wheels, then `self_clearance` with self-collision pairs; values in Rust's shortest round-trip form (with an exponent outside
     /// 1e-7..1e16, so that an extreme value is a short field, not hundreds of digits).
-    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+    ///
+    /// Fields are quoted as CSV quotes them where a name needs it (a joint named `a,b`).
+    pub fn write_csv(&self, out: impl Write) -> io::Result<()> {
+        let mut out = csv::WriterBuilder::new()
+            .flexible(false)
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(out);
         let mut header = vec!["t".to_string()];
         header.extend(self.coordinate_names.iter().map(|n| format!("q.{n}")));
         header.extend(self.input_names.iter().map(|n| format!("v.{n}")));
@@ -391,15 +405,15 @@ impl SimulationLog {
             header.push("self_clearance".into());
         }
         let width: usize = self.tasks.iter().map(|t| t.axes.len()).sum();
-        writeln!(out, "{}", header.join(","))?;
+        out.write_record(&header)?;
         let mut line = String::new();
+        let mut ends = Vec::with_capacity(header.len());
         for k in 0..self.rows() {
             line.clear();
+            ends.clear();
             let mut put = |x: f64| {
-                if !line.is_empty() {
-                    line.push(',');
-                }
                 let _ = write_number(&mut line, x);
+                ends.push(line.len());
             };
             put(self.time[k]);
             self.q_row(k).iter().for_each(|&x| put(x));
@@ -446,17 +460,23 @@ impl SimulationLog {
             if self_collision {
                 put(self.self_clearance[k].0);
             }
-            writeln!(out, "{line}")?;
+            // Numbers need no quoting: one buffer per row, cut into its fields.
+            let mut start = 0;
+            for &end in &ends {
+                out.write_field(&line[start..end])?;
+                start = end;
+            }
+            out.write_record(None::<&[u8]>)?;
         }
-        Ok(())
+        out.flush()
     }
 }
 
-/// Writes `x` as [`Readable`](crate::error::Readable) does: shortest round-trip form, with an
-/// exponent only for extreme values.
+/// Writes `x` as [`nullspace_fmt::Number`] does: shortest round-trip form, with an exponent
+/// only for extreme values.
 fn write_number(out: &mut String, x: f64) -> std::fmt::Result {
     use std::fmt::Write as _;
-    write!(out, "{}", crate::error::Readable(x))
+    write!(out, "{}", nullspace_fmt::Number(x))
 }
 
 #[cfg(test)]

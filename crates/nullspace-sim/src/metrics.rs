@@ -7,7 +7,7 @@ use serde::Serialize;
 
 pub use crate::acceleration::AccelerationStats;
 use crate::acceleration::acceleration_stats;
-use crate::{Faults, SimulationLog};
+use crate::{Faults, SimulationLog, euclidean_norm, root_mean_square};
 use nullspace_control::TaskKind;
 
 /// Tolerance below which an excursion past a limit is rounding, not a violation.
@@ -275,13 +275,7 @@ impl Metrics {
                     .enumerate()
                     .map(|(i, task)| {
                         let norms: Vec<f64> = (0..rows)
-                            .map(|k| {
-                                log.task_error(k, i)
-                                    .iter()
-                                    .map(|e| e * e)
-                                    .sum::<f64>()
-                                    .sqrt()
-                            })
+                            .map(|k| euclidean_norm(log.task_error(k, i).iter().copied()))
                             .collect();
                         let met: Vec<bool> = (0..rows).map(|k| log.task_met(k, i)).collect();
                         let metrics = TaskMetrics {
@@ -303,9 +297,7 @@ fn fault_stats(log: &SimulationLog, settings: &Faults) -> FaultStats {
         .measured_h
         .iter()
         .zip(&log.h)
-        .map(|(m, h)| {
-            ((m[0] - h[0]).powi(2) + (m[1] - h[1]).powi(2) + (m[2] - h[2]).powi(2)).sqrt()
-        })
+        .map(|(m, h)| euclidean_norm((0..3).map(|i| m[i] - h[i])))
         .fold(0.0, f64::max);
     let steps = log.rows().saturating_sub(1);
     let clock = &log.plant_time;
@@ -344,10 +336,9 @@ pub fn real_or_null<S: serde::Serializer>(
 }
 
 fn error_stats(values: &[f64], settle_steps: usize, settle_time: f64) -> ErrorStats {
-    let n = values.len().max(1) as f64;
     ErrorStats {
         max: values.iter().copied().fold(0.0, f64::max),
-        rms: (values.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
+        rms: root_mean_square(values.iter().copied()),
         r#final: values.last().copied().unwrap_or(0.0),
         max_after_settling: (values.len() > settle_steps)
             .then(|| values[settle_steps..].iter().copied().fold(0.0, f64::max)),

@@ -57,6 +57,11 @@ pub const CLEARANCE_HORIZON: f64 = 100.0;
 /// for a small robot), so the count is checked before anything is allocated.
 pub const DEFAULT_MAX_STEPS: usize = 1_000_000;
 
+/// The most memory a run's log and its `trajectory.csv` may take together: 8 GiB. A run is
+/// logged in memory, so [`Simulation::with_tasks`] checks its estimate
+/// ([`SimulationLog::memory_estimate`]) against this before anything is allocated.
+pub const MAX_LOG_BYTES: u64 = 8 << 30;
+
 /// The number of control periods in `duration` seconds at period `period`, checked against
 /// `max_steps` before anything is allocated for them.
 ///
@@ -155,6 +160,19 @@ impl Simulation {
             });
         }
         let steps = step_count(duration, controller.period(), max_steps)?;
+        let model = controller.model();
+        let task_rows = (0..controller.task_count())
+            .filter_map(|i| controller.stacked_task(i))
+            .map(|(task, _)| task.rows())
+            .sum();
+        let bytes = SimulationLog::memory_estimate(model.nq(), model.nv(), task_rows, steps + 1);
+        if bytes > MAX_LOG_BYTES {
+            return Err(SimError::LogTooLarge {
+                steps,
+                bytes,
+                max: MAX_LOG_BYTES,
+            });
+        }
         let plant = Plant::new(plant, controller.model().as_ref(), q0, actuator)?;
         Ok(Simulation {
             frames: vec![TargetFrame::World; trajectories.len()],

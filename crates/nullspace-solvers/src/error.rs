@@ -15,7 +15,7 @@ pub enum SolverError {
         found: String,
     },
     /// A part of the problem holds NaN or an infinity where a finite number is needed.
-    #[error("velocity problem: {what}[{index}] is {value}; it must be finite")]
+    #[error("velocity problem: {what}[{index}] is {}; it must be finite", nullspace_fmt::Number(*.value))]
     NonFinite {
         /// Which part.
         what: &'static str,
@@ -26,7 +26,8 @@ pub enum SolverError {
     },
     /// An input weight is not strictly positive and finite, or so small that `1 / w` overflows.
     #[error(
-        "velocity problem: weight {index} is {value}; input weights must be positive and finite, and at least {MIN_WEIGHT:e} so that 1/w is finite"
+        "velocity problem: weight {index} is {}; input weights must be positive and finite, and at least {MIN_WEIGHT:e} so that 1/w is finite",
+        nullspace_fmt::Number(*.value)
     )]
     InvalidWeight {
         /// Input index.
@@ -36,7 +37,8 @@ pub enum SolverError {
     },
     /// A task-row weight is not strictly positive and finite (or below [`MIN_WEIGHT`]).
     #[error(
-        "velocity problem: task weight {index} is {value}; task weights must be positive and finite, and at least {MIN_WEIGHT:e}"
+        "velocity problem: task weight {index} is {}; task weights must be positive and finite, and at least {MIN_WEIGHT:e}",
+        nullspace_fmt::Number(*.value)
     )]
     InvalidTaskWeight {
         /// Task row index.
@@ -85,7 +87,7 @@ pub enum SolverError {
     #[error("QP setup: {0}")]
     QpSetup(String),
     /// A solver setting is out of range.
-    #[error("solver setting `{field}` is {value}; {expected}")]
+    #[error("solver setting `{field}` is {}; {expected}", nullspace_fmt::Number(*.value))]
     InvalidSetting {
         /// The setting.
         field: &'static str,

@@ -46,6 +46,9 @@ pub struct BenchOptions {
 pub const ROBOT_STATES: usize = 1000;
 const SEED: u64 = 0x6e75_6c6c_7370_6163;
 
+/// The longest `--seconds` a case may be timed for.
+pub const MAX_SECONDS: f64 = 3600.0;
+
 /// The timing figures of one case, in microseconds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -102,10 +105,13 @@ fn is_scenario(path: &Path) -> Result<bool, CliError> {
 
 /// `nullspace bench`: the table, or one JSON object with `--json`.
 pub fn bench(options: &BenchOptions) -> Result<String, CliError> {
-    if !(options.seconds > 0.0 && options.seconds.is_finite()) {
+    if !(options.seconds > 0.0 && options.seconds <= MAX_SECONDS) {
         return Err(CliError::Option {
             option: "--seconds",
-            message: format!("is {}; give a positive number of seconds", options.seconds),
+            message: format!(
+                "is {}; give a positive number of seconds, at most {MAX_SECONDS} (an hour per case)",
+                nullspace_fmt::Number(options.seconds)
+            ),
         });
     }
     let budget = Duration::from_secs_f64(options.seconds);

@@ -1,6 +1,7 @@
 //! `nullspace check`: what a robot is: its chain, coordinates, inputs, limits and the collision
 //! bodies that obstacle avoidance sees, and the self-collision pairs kept.
 
+use nullspace_fmt::Fixed;
 use std::fmt::Write as _;
 
 use nullspace_kinematics::{
@@ -62,8 +63,15 @@ pub fn check_text(robot: &Robot) -> Result<String, CliError> {
         let a = joint.axis;
         let _ = writeln!(
             out,
-            "  {:<width$} {:<9} origin [{:.4}, {:.4}, {:.4}] axis [{:.3}, {:.3}, {:.3}]",
-            joint.name, kind, t.x, t.y, t.z, a.x, a.y, a.z
+            "  {:<width$} {:<9} origin [{}, {}, {}] axis [{:.3}, {:.3}, {:.3}]",
+            joint.name,
+            kind,
+            Fixed(t.x, 4),
+            Fixed(t.y, 4),
+            Fixed(t.z, 4),
+            a.x,
+            a.y,
+            a.z
         );
     }
     let limits = robot.limits();
@@ -94,7 +102,7 @@ fn fmt_limit(x: f64) -> String {
     if x.is_infinite() {
         if x > 0.0 { "inf".into() } else { "-inf".into() }
     } else {
-        format!("{x:.4}")
+        Fixed(x, 4).to_string()
     }
 }
 
@@ -125,16 +133,31 @@ fn bodies(out: &mut String, robot: &Robot) -> Result<(), CliError> {
             let (kind, size) = match &shape.primitive {
                 Primitive::Box { size } => (
                     "box",
-                    format!("{:.4} x {:.4} x {:.4} m", size.x, size.y, size.z),
+                    format!(
+                        "{} x {} x {} m",
+                        Fixed(size.x, 4),
+                        Fixed(size.y, 4),
+                        Fixed(size.z, 4)
+                    ),
                 ),
                 Primitive::Cylinder { radius, length } => (
                     "cylinder",
-                    format!("radius {radius:.4} m, length {length:.4} m"),
+                    format!(
+                        "radius {} m, length {} m",
+                        Fixed(*radius, 4),
+                        Fixed(*length, 4)
+                    ),
                 ),
-                Primitive::Sphere { radius } => ("sphere", format!("radius {radius:.4} m")),
+                Primitive::Sphere { radius } => {
+                    ("sphere", format!("radius {} m", Fixed(*radius, 4)))
+                }
                 Primitive::Capsule { radius, length } => (
                     "capsule",
-                    format!("radius {radius:.4} m, length {length:.4} m"),
+                    format!(
+                        "radius {} m, length {} m",
+                        Fixed(*radius, 4),
+                        Fixed(*length, 4)
+                    ),
                 ),
                 Primitive::Mesh(_) => ("mesh hull", hull_size(body)),
             };
@@ -202,7 +225,12 @@ fn self_pairs(out: &mut String, robot: &Robot, model: &CollisionModel) {
 /// A hull's vertex count (and what simplification did) and the sides of its bounding box.
 fn hull_size(body: &nullspace_objectives::Body) -> String {
     let e = body.extents();
-    let box_sides = format!("box {:.4} x {:.4} x {:.4} m", e.x, e.y, e.z);
+    let box_sides = format!(
+        "box {} x {} x {} m",
+        Fixed(e.x, 4),
+        Fixed(e.y, 4),
+        Fixed(e.z, 4)
+    );
     let Some(hull) = body.hull() else {
         return box_sides;
     };

@@ -52,6 +52,7 @@ impl Cell {
             Cell::Share(x) => format!("{:.0}%", 100.0 * x),
             Cell::Real(Some(0.0)) => "0".into(),
             Cell::Real(Some(x)) if !x.is_finite() => x.to_string(),
+            Cell::Real(Some(x)) if x.abs() >= 1e9 => nullspace_fmt::Significant(x, 5).to_string(),
             Cell::Real(Some(x)) if x.abs() >= 100.0 => format!("{x:.1}"),
             Cell::Real(Some(x)) if x.abs() >= 0.01 => format!("{x:.4}"),
             Cell::Real(Some(x)) => format!("{x:.3e}"),
@@ -278,7 +279,17 @@ pub fn compare(options: &CompareOptions) -> Result<String, CliError> {
     // One folder per solver, named as the summary names it (`pinv` is `pseudo-inverse`).
     let mut solvers: Vec<String> = Vec::with_capacity(requested.len());
     for name in requested {
-        let canonical = SolverKind::from_name(&name).map_or(name, |kind| kind.name().to_string());
+        let Some(kind) = SolverKind::from_name(name.trim()) else {
+            return Err(CliError::Option {
+                option: "--solvers",
+                message: format!(
+                    "`{}` is not a solver; give names separated by commas, from: {}",
+                    name.trim(),
+                    SolverKind::NAMES
+                ),
+            });
+        };
+        let canonical = kind.name().to_string();
         if solvers.contains(&canonical) {
             return Err(CliError::Option {
                 option: "--solvers",

@@ -80,15 +80,15 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
     let mut out = String::new();
     let _ = writeln!(out, "robot {}", robot.name());
     for (name, qi) in robot.coordinate_names().iter().zip(q) {
-        let _ = writeln!(out, "  {name:>12} = {qi:.6}");
+        let _ = writeln!(out, "  {name:>12} = {}", nullspace_fmt::Fixed(*qi, 6));
     }
     let p = &value["position"];
     let _ = writeln!(
         out,
-        "tool position  [{:.6}, {:.6}, {:.6}] m",
-        p[0].as_f64().unwrap_or(0.0),
-        p[1].as_f64().unwrap_or(0.0),
-        p[2].as_f64().unwrap_or(0.0)
+        "tool position  [{}, {}, {}] m",
+        nullspace_fmt::Fixed(p[0].as_f64().unwrap_or(0.0), 6),
+        nullspace_fmt::Fixed(p[1].as_f64().unwrap_or(0.0), 6),
+        nullspace_fmt::Fixed(p[2].as_f64().unwrap_or(0.0), 6)
     );
     let _ = writeln!(
         out,

@@ -9,6 +9,7 @@ use nullspace_sim::{Metrics, PlantKind, SimulationLog, TaskMetrics};
 
 use crate::scenario::Scenario;
 use crate::{CliError, output};
+use nullspace_fmt::{Fixed, Number};
 
 /// Options of `nullspace run`.
 #[derive(Debug, Clone, Default)]
@@ -49,6 +50,15 @@ pub struct RunResult {
 pub fn simulate(options: &RunOptions) -> Result<RunResult, CliError> {
     let mut sets = options.sets.clone();
     if let Some(solver) = &options.solver {
+        if nullspace_scenario::SolverKind::from_name(solver).is_none() {
+            return Err(CliError::Option {
+                option: "--solver",
+                message: format!(
+                    "`{solver}` is not a solver (known: {})",
+                    nullspace_scenario::SolverKind::NAMES
+                ),
+            });
+        }
         sets.push(format!("solver={solver:?}"));
     }
     if let Some(plant) = &options.plant {
@@ -158,7 +168,11 @@ pub fn run(options: &RunOptions) -> Result<String, CliError> {
 
 fn settled(stats: &nullspace_sim::ErrorStats, unit: &str) -> String {
     match stats.max_after_settling {
-        Some(max) => format!("max after {:.1} s {max:.6} {unit}", stats.settle_time),
+        Some(max) => format!(
+            "max after {:.1} s {} {unit}",
+            stats.settle_time,
+            Fixed(max, 6)
+        ),
         None => format!(
             "(run shorter than the {:.1} s settling time)",
             stats.settle_time
@@ -190,11 +204,11 @@ fn task_lines(m: &Metrics) -> String {
         };
         let e = &task.error;
         out += &format!(
-            "  task {name:<11} priority {}, {}: error max {:.4} {unit}   final {:.6} {unit}   {}   met {:.0}%\n",
+            "  task {name:<11} priority {}, {}: error max {} {unit}   final {} {unit}   {}   met {:.0}%\n",
             task.priority,
             task.kind,
-            e.max,
-            e.r#final,
+            Fixed(e.max, 4),
+            Fixed(e.r#final, 6),
             settled(e, &unit),
             100.0 * task.met_share
         );
@@ -217,40 +231,48 @@ pub fn human_summary(s: &Summary) -> String {
     };
     let mut out = format!(
         "{} — robot {}, solver {}, plant {}, {} task, T0 = {} s, {} steps ({} s)\n",
-        s.scenario, s.robot, s.solver, s.plant, s.task, s.period, s.steps, s.duration
+        s.scenario,
+        s.robot,
+        s.solver,
+        s.plant,
+        s.task,
+        Number(s.period),
+        s.steps,
+        Number(s.duration)
     );
     out += &format!(
-        "  tracking error   max {:.4} m   rms {:.4} m   final {:.6} m   {}\n",
-        e.max,
-        e.rms,
-        e.r#final,
+        "  tracking error   max {} m   rms {} m   final {} m   {}\n",
+        Fixed(e.max, 4),
+        Fixed(e.rms, 4),
+        Fixed(e.r#final, 6),
         settled(e, "m")
     );
     if let Some(o) = &m.orientation_error {
         out += &format!(
-            "  orientation err  max {:.4} rad   rms {:.4} rad   final {:.6} rad   {}\n",
-            o.max,
-            o.rms,
-            o.r#final,
+            "  orientation err  max {} rad   rms {} rad   final {} rad   {}\n",
+            Fixed(o.max, 4),
+            Fixed(o.rms, 4),
+            Fixed(o.r#final, 6),
             settled(o, "rad")
         );
     }
     out += &task_lines(m);
     out += &format!(
-        "  position limits  {} violations, worst {:.4}{}\n",
+        "  position limits  {} violations, worst {}{}\n",
         l.position_violations,
-        l.max_position_violation,
+        Fixed(l.max_position_violation, 4),
         by(&l.position_violations_by_coordinate)
     );
     out += &format!(
-        "  velocity limits  {} violations, worst {:.4}{}\n",
+        "  velocity limits  {} violations, worst {}{}\n",
         l.velocity_violations,
-        l.max_velocity_violation,
+        Fixed(l.max_velocity_violation, 4),
         by(&l.velocity_violations_by_input)
     );
     if let Some(clearance) = m.clearance.min {
         out += &format!(
-            "  clearance        min {clearance:.4} m, collision rows broken on {} steps\n",
+            "  clearance        min {} m, collision rows broken on {} steps\n",
+            Fixed(clearance, 4),
             m.row_violation_steps
         );
     }
@@ -260,15 +282,16 @@ pub fn human_summary(s: &Summary) -> String {
             .pair
             .as_ref()
             .map_or(String::new(), |[a, b]| format!(" ({a} / {b})"));
-        out += &format!("  self clearance   min {clearance:.4} m{pair}\n");
+        out += &format!("  self clearance   min {} m{pair}\n", Fixed(clearance, 4));
     }
     if let Some(wheels) = &m.wheel_speed {
         let limit = wheels
             .limit
-            .map_or(String::new(), |l| format!(" (limit {l} rad/s)"));
+            .map_or(String::new(), |l| format!(" (limit {} rad/s)", Number(l)));
         out += &format!(
-            "  wheel speeds     max {:.3} rad/s{limit}, {} steps over\n",
-            wheels.max, wheels.violations
+            "  wheel speeds     max {} rad/s{limit}, {} steps over\n",
+            Fixed(wheels.max, 3),
+            wheels.violations
         );
     }
     if let Some(accelerations) = &m.acceleration {
@@ -277,16 +300,19 @@ pub fn human_summary(s: &Summary) -> String {
             .map(|(input, a)| {
                 let unit = input_rate_unit(input);
                 format!(
-                    "{input} {:.3} {unit} (limit {}, {} over)",
-                    a.max, a.limit, a.violations
+                    "{input} {} {unit} (limit {}, {} over)",
+                    Fixed(a.max, 3),
+                    Number(a.limit),
+                    a.violations
                 )
             })
             .collect();
         out += &format!("  acceleration     max {}\n", parts.join(", "));
     }
     out += &format!(
-        "  manipulability   min {:.5}   mean {:.5}\n",
-        m.manipulability.min, m.manipulability.mean
+        "  manipulability   min {}   mean {}\n",
+        Fixed(m.manipulability.min, 5),
+        Fixed(m.manipulability.mean, 5)
     );
     out += &format!(
         "  solver           closed form on {:.0}% of steps, damped on {}, step bounds broken on {}\n",
@@ -296,8 +322,11 @@ pub fn human_summary(s: &Summary) -> String {
     );
     if let Some(f) = &m.faults {
         out += &format!(
-            "  faults           seed {}, {} cycles dropped, measured h off by up to {:.4} m, plant clock {:.3} s\n",
-            f.settings.seed, f.dropped_cycles, f.max_measurement_error, f.plant_duration
+            "  faults           seed {}, {} cycles dropped, measured h off by up to {} m, plant clock {} s\n",
+            f.settings.seed,
+            f.dropped_cycles,
+            Fixed(f.max_measurement_error, 4),
+            Fixed(f.plant_duration, 3)
         );
     }
     out += &format!(

@@ -19,7 +19,8 @@ use crate::{CliError, output};
 mod table;
 
 pub use nullspace_scenario::sweep::{
-    Axis, COLUMNS, Column, GridError, csv, folder, parse_axis, points, split_values,
+    Axis, COLUMNS, Column, GridError, csv, folder, parse_axis, point, point_count, points,
+    split_values,
 };
 pub use table::markdown;
 
@@ -45,7 +46,13 @@ pub struct SweepOptions {
     pub jobs: Option<usize>,
     /// Also write each point's figures and `report.html`.
     pub plots: bool,
+    /// The most points the grid may have (default [`DEFAULT_MAX_POINTS`]).
+    pub max_points: Option<usize>,
 }
+
+/// The most points a sweep runs unless `--max-points` says more: each point is a run, and
+/// every point's files are held in memory until the sweep's folder is written.
+pub const DEFAULT_MAX_POINTS: usize = 1000;
 
 /// One point's result: its grid values, its summary and its files (under `point-NNN/`).
 pub struct Point {
@@ -92,9 +99,74 @@ fn run_point(
     })
 }
 
+/// A point's grid values, `KEY=VALUE` joined by spaces.
+fn point_values(axes: &[Axis], point: &[usize]) -> String {
+    axes.iter()
+        .zip(point)
+        .map(|(a, &v)| format!("{}={}", a.key, a.values[v]))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Refuses a grid of more points than `--max-points`, or whose files would not fit in memory
+/// (estimated from the first point's run length), saying how large it is.
+fn check_size(options: &SweepOptions, axes: &[Axis], count: usize) -> Result<(), CliError> {
+    let shape: Vec<String> = axes.iter().map(|a| a.values.len().to_string()).collect();
+    let total = if count == usize::MAX {
+        "too many".to_string()
+    } else {
+        count.to_string()
+    };
+    let size = match shape.as_slice() {
+        [_] => format!("{total} points"),
+        _ => format!("{} = {total} points", shape.join(" x ")),
+    };
+    let max = options.max_points.unwrap_or(DEFAULT_MAX_POINTS);
+    if count > max {
+        return Err(CliError::Option {
+            option: "--grid",
+            message: format!(
+                "the grid has {size}, more than --max-points {max}; each point is a run and a \
+                 folder, held in memory until the sweep is written: raise --max-points to run it"
+            ),
+        });
+    }
+    let first = point(axes, 0).unwrap_or_default();
+    let sets = nullspace_scenario::sweep::assignments(&options.sets, axes, &first);
+    let scenario = Scenario::load(&options.scenario, &sets).map_err(|e| CliError::Sweep {
+        point: 0,
+        values: point_values(axes, &first),
+        source: Box::new(e.into()),
+    })?;
+    let spec = &scenario.spec;
+    // Scenario::load has checked the run length.
+    let steps = nullspace_sim::step_count(spec.duration, spec.period, spec.max_steps).unwrap_or(0);
+    let robot: &dyn nullspace_kinematics::KinematicModel = scenario.robot.as_ref();
+    let (nq, nv) = (robot.nq(), robot.nv());
+    let per_point =
+        nullspace_sim::SimulationLog::memory_estimate(nq, nv, 6 * spec.tasks.len(), steps + 1);
+    let bytes = per_point.saturating_mul(count as u64);
+    if bytes > nullspace_sim::MAX_LOG_BYTES {
+        return Err(CliError::Option {
+            option: "--grid",
+            message: format!(
+                "the grid has {size} of {steps} steps each: their files would take about {} GiB \
+                 in memory until the sweep is written, more than the {} GiB a run may use; \
+                 sweep fewer points or shorter runs",
+                nullspace_fmt::Significant(bytes as f64 / f64::from(1u32 << 30), 3),
+                nullspace_sim::MAX_LOG_BYTES >> 30
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// `nullspace sweep`: run every point, write the folder, print where and how fast.
 pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
     let axes = nullspace_scenario::sweep::parse_grid(&options.grid).map_err(grid_error)?;
+    let count = point_count(&axes);
+    check_size(options, &axes, count)?;
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let jobs = match options.jobs {
         Some(0) => {
             return Err(CliError::Option {
@@ -102,8 +174,13 @@ pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
                 message: "is 0; give at least one thread".into(),
             });
         }
+        // More threads than cores only share the cores (and their memory).
+        Some(n) if n > cores => {
+            eprintln!("note: --jobs {n} is more than the {cores} cores here; using {cores}");
+            cores
+        }
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, usize::from),
+        None => cores,
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
@@ -113,7 +190,6 @@ pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
             message: e.to_string(),
         })?;
     let grid = points(&axes);
-    let count = grid.len();
     let started = Instant::now();
     let results: Vec<Result<Point, CliError>> = pool.install(|| {
         grid.par_iter()
@@ -130,15 +206,9 @@ pub fn sweep(options: &SweepOptions) -> Result<String, CliError> {
         match result {
             Ok(point) => done.push(point),
             Err(source) => {
-                let values = axes
-                    .iter()
-                    .zip(&grid[i])
-                    .map(|(a, &v)| format!("{}={}", a.key, a.values[v]))
-                    .collect::<Vec<_>>()
-                    .join(" ");
                 return Err(CliError::Sweep {
                     point: i,
-                    values,
+                    values: point_values(&axes, &grid[i]),
                     source: Box::new(source),
                 });
             }

@@ -10,11 +10,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::xml_depth::first_too_deep;
-use crate::{MAX_XML_DEPTH, MeshPoints, MeshProblem};
-
-/// The farthest a scaled mesh vertex may lie from its frame (m): beyond it a scale is a
-/// mistake (or overflowed), and the hull's arithmetic, which squares coordinates, would be too.
-pub const MAX_MESH_COORDINATE: f64 = 1e6;
+use crate::{MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshPoints, MeshProblem};
 
 /// The bytes of an STL file as mesh-loader must see them, told binary from ASCII as coal,
 /// assimp and MuJoCo tell them: binary when the size is the one its triangle count gives
@@ -262,7 +258,7 @@ impl MeshPoints {
                     what: "a non-finite vertex",
                 });
             }
-            if let Some(far) = p.iter().find(|x| !(x.abs() <= MAX_MESH_COORDINATE)) {
+            if let Some(far) = p.iter().find(|x| x.abs() > MAX_MESH_COORDINATE) {
                 return Err(MeshProblem::OutOfRange {
                     path: path.to_path_buf(),
                     scale,

@@ -13,6 +13,7 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::{KinematicsError, XmlProblem};
 
 mod collision;
+mod diagnose;
 mod mesh;
 mod srdf;
 mod tree;
@@ -21,7 +22,7 @@ mod xml_depth;
 mod xml_scan;
 
 pub use collision::CollisionGeometry;
-pub use mesh::{MAX_MESH_COORDINATE, MeshOptions};
+pub use mesh::MeshOptions;
 pub use srdf::{DisabledPair, SrdfDocument};
 pub use xml_scan::MAX_XML_DEPTH;
 
@@ -58,7 +59,17 @@ impl UrdfDocument {
         })?;
         let robot = urdf_rs::read_from_string(text).map_err(|err| KinematicsError::UrdfParse {
             path: path.clone(),
-            message: err.to_string(),
+            message: match diagnose::diagnose(text) {
+                Some((line, column, message)) => format!("line {line}, column {column}: {message}"),
+                // urdf-rs prefixes its own messages with `custom: `, which says nothing.
+                None => {
+                    let message = err.to_string();
+                    message
+                        .strip_prefix("custom: ")
+                        .unwrap_or(&message)
+                        .to_string()
+                }
+            },
         })?;
         let doc = UrdfDocument { robot, path };
         validate::validate(&doc)?;

@@ -43,7 +43,10 @@ impl LimitConfig for AccelerationLimitConfig {
             if !(a > 0.0 && a.is_finite()) {
                 return Err(ObjectiveError::Config {
                     field: field(),
-                    message: format!("is {a}; it must be positive and finite"),
+                    message: format!(
+                        "is {}; it must be positive and finite",
+                        nullspace_fmt::Number(a)
+                    ),
                 });
             }
             limits[i] = a;

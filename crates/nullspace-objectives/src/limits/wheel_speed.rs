@@ -27,7 +27,7 @@ impl LimitConfig for WheelSpeedLimitConfig {
         let drive = robot
             .differential_drive()
             .ok_or_else(|| ObjectiveError::Config {
-                field: "wheel-speed".into(),
+                field: String::new(),
                 message: format!(
                     "robot `{}` declares no wheels: give its manifest a `[base.wheels]` table \
                      (radius, track_width) on a unicycle base",
@@ -47,7 +47,10 @@ impl LimitConfig for WheelSpeedLimitConfig {
         let drive = DifferentialDrive::new(drive.radius(), drive.track_width(), Some(max))
             .map_err(|_| ObjectiveError::Config {
                 field: "max".into(),
-                message: format!("is {max}; it must be positive and finite (rad/s)"),
+                message: format!(
+                    "is {}; it must be positive and finite (rad/s)",
+                    nullspace_fmt::Number(max)
+                ),
             })?;
         Ok(Box::new(WheelSpeedLimit::new(robot, drive)?))
     }
@@ -69,7 +72,7 @@ impl WheelSpeedLimit {
         drive: DifferentialDrive,
     ) -> Result<Self, ObjectiveError> {
         let invalid = |message: String| ObjectiveError::Config {
-            field: "wheel-speed".into(),
+            field: String::new(),
             message,
         };
         if robot.base_kind() != nullspace_kinematics::BaseKind::Unicycle {

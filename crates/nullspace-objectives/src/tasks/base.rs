@@ -130,7 +130,20 @@ impl TaskConfig for BaseHeadingConfig {
         let gains = gains(&self.gains, 1)?;
         let toward = match &self.toward {
             Some(link) if link == "tool" => Some(Frame::Tool),
-            Some(link) => Some(Frame::resolve(ctx, Some(link), "toward")?),
+            Some(link) => {
+                let frame = Frame::resolve(ctx, Some(link), "toward")?;
+                if frame.link().is_some_and(|i| ctx.robot.link_on_platform(i)) {
+                    return Err(ObjectiveError::Config {
+                        field: "toward".into(),
+                        message: format!(
+                            "`{link}` moves with the base, so its bearing turns with the \
+                             heading and the base would chase it; name a link the arm moves, or \
+                             `tool`"
+                        ),
+                    });
+                }
+                Some(frame)
+            }
             None => None,
         };
         Ok(Box::new(BaseHeadingTask {

@@ -137,7 +137,10 @@ pub(crate) fn gains(values: &[f64], count: usize) -> Result<Vec<f64>, ObjectiveE
             } else {
                 Err(ObjectiveError::Config {
                     field: format!("gains[{i}]"),
-                    message: format!("is {w}; each gain w must lie in (0, 1)"),
+                    message: format!(
+                        "is {}; each gain w must lie in (0, 1)",
+                        nullspace_fmt::Number(w)
+                    ),
                 })
             }
         })

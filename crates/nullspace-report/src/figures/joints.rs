@@ -95,8 +95,12 @@ pub(crate) fn window(lo: f64, hi: f64, bounds: &[f64]) -> ((f64, f64), Vec<bool>
     ((centre - half, centre + half), shown)
 }
 
-/// A limit's value with three significant digits, trailing zeros dropped.
+/// A limit's value with three significant digits, trailing zeros dropped (an exponent for
+/// magnitudes a plot's note cannot spell out).
 fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-9..1e9).contains(&v.abs()) {
+        return nullspace_fmt::Significant(v, 3).to_string();
+    }
     let digits = (2 - v.abs().max(1e-12).log10().floor() as i32).clamp(0, 9) as usize;
     let text = format!("{v:.digits$}");
     let text = if text.contains('.') {
@@ -110,7 +114,8 @@ fn short(v: f64) -> String {
 /// The grey line under a plot's title: its limits (those off the plot's scale said so), and
 /// how many samples lie beyond them.
 fn limit_note(lower: f64, upper: f64, shown: [bool; 2], beyond: usize) -> String {
-    let usable = |b: f64| b.is_finite() && b.abs() < UNLIMITED;
+    // A bound too far out to draw is still a limit once samples lie beyond it.
+    let usable = |b: f64| b.is_finite() && (b.abs() < UNLIMITED || beyond > 0);
     let said = |v: f64, show: bool| {
         if show {
             short(v)
@@ -341,6 +346,8 @@ mod tests {
         assert_eq!(short(0.0), "0");
         assert_eq!(short(150.0), "150");
         assert_eq!(short(2.176), "2.18");
+        assert_eq!(short(1e200), "1e200");
+        assert_eq!(short(-2.5e9), "-2500000000");
     }
 
     #[test]
@@ -365,6 +372,12 @@ mod tests {
         assert_eq!(
             limit_note(f64::NEG_INFINITY, 1.0, [false, true], 0),
             "upper limit 1"
+        );
+        // A placeholder limit (URDF's 1e16) goes unsaid until samples lie beyond it.
+        assert_eq!(limit_note(-1e16, 1e16, [false, false], 0), "no limit");
+        assert_eq!(
+            limit_note(-1e16, 1e16, [false, false], 99),
+            "limit \u{b1}1e16 off scale, 99 samples beyond"
         );
     }
 }

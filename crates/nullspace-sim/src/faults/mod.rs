@@ -88,7 +88,10 @@ impl Faults {
             if !(sigma >= 0.0 && sigma.is_finite()) {
                 return fail(
                     format!("q_noise.{name}"),
-                    format!("is {sigma}; a standard deviation must be finite and >= 0"),
+                    format!(
+                        "is {}; a standard deviation must be finite and >= 0",
+                        nullspace_fmt::Number(sigma)
+                    ),
                 );
             }
         }
@@ -96,7 +99,10 @@ impl Faults {
             if !(sigma >= 0.0 && sigma.is_finite()) {
                 return fail(
                     format!("h_noise.{axis}"),
-                    format!("is {sigma} m; a standard deviation must be finite and >= 0"),
+                    format!(
+                        "is {} m; a standard deviation must be finite and >= 0",
+                        nullspace_fmt::Number(sigma)
+                    ),
                 );
             }
         }
@@ -146,7 +152,10 @@ impl Faults {
                 if !(0.0..=1.0).contains(&s) {
                     return fail(
                         format!("slip.{input}"),
-                        format!("is {s}; the fraction lost must lie in [0, 1]"),
+                        format!(
+                            "is {}; the fraction lost must lie in [0, 1]",
+                            nullspace_fmt::Number(s)
+                        ),
                     );
                 }
             }

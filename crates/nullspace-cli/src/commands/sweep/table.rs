@@ -13,6 +13,7 @@ fn number(x: Option<f64>) -> String {
         None => "—".into(),
         Some(0.0) => "0".into(),
         Some(x) if x.fract() == 0.0 && x.abs() < 1e9 => format!("{x:.0}"),
+        Some(x) if x.abs() >= 1e9 => nullspace_fmt::Significant(x, 5).to_string(),
         Some(x) if x.abs() >= 100.0 => format!("{x:.1}"),
         Some(x) if x.abs() >= 0.01 => format!("{x:.4}"),
         Some(x) => format!("{x:.3e}"),
