@@ -202,6 +202,17 @@ pub enum KinematicsError {
         /// How many links the model exposes.
         count: usize,
     },
+    /// Wheels were given to a base that is not driven by two wheels on one axle.
+    #[error(
+        "{context}: wheels belong to a `unicycle` (differential-drive) base, and this one is \
+         `{base}`; remove [base.wheels] or make the base kind = \"unicycle\""
+    )]
+    WheelsOnBase {
+        /// The manifest or robot.
+        context: String,
+        /// The base kind.
+        base: crate::BaseKind,
+    },
     /// A chain built by hand is not a tree ordered parent first ([`Robot::try_new`](crate::Robot::try_new)).
     #[error("robot `{robot}`: {message}")]
     InvalidTree {

@@ -160,11 +160,9 @@ impl Robot {
             let drive = DifferentialDrive::from_spec(&context, wheels)?;
             robot
                 .set_differential_drive(drive)
-                .map_err(|_| KinematicsError::InvalidValue {
+                .map_err(|_| KinematicsError::WheelsOnBase {
                     context,
-                    field: "base.wheels".into(),
-                    value: wheels.radius,
-                    expected: "wheels only on a `kind = \"unicycle\"` (differential-drive) base",
+                    base: manifest.base.kind,
                 })?;
         }
         robot.apply_collision_spec(path, &manifest.collision)?;

@@ -216,11 +216,9 @@ impl Robot {
         drive: DifferentialDrive,
     ) -> Result<(), KinematicsError> {
         if self.base != BaseKind::Unicycle {
-            return Err(KinematicsError::InvalidValue {
+            return Err(KinematicsError::WheelsOnBase {
                 context: format!("robot `{}`", self.name),
-                field: "base.wheels".into(),
-                value: drive.radius(),
-                expected: "wheels only on a `unicycle` (differential-drive) base",
+                base: self.base,
             });
         }
         self.drive = Some(drive);
