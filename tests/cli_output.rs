@@ -1,6 +1,6 @@
-//! Output folders are all or nothing, also when runs write into one folder at once: each
-//! finished folder holds one run's complete output, a failing run deletes nothing of another's,
-//! a folder without our marker is never written, and a file our marker does not list is kept.
+//! Output folders hold one run's complete output once it is done, also when runs write into one
+//! folder at once; a failing run deletes nothing of another's, a folder without our marker is
+//! never written, and a file our marker does not list is kept.
 
 mod support;
 
@@ -88,7 +88,9 @@ fn a_rerun_replaces_its_own_files_and_keeps_the_users() {
             String::from_utf8_lossy(&status.stderr)
         );
         assert_one_complete_run(&out);
-        fs::write(out.join("notes.txt"), "n").unwrap();
+        if duration == "1" {
+            fs::write(out.join("notes.txt"), "n").unwrap();
+        }
     }
     assert_eq!(fs::read_to_string(out.join("notes.txt")).unwrap(), "n");
     let summary: Value =

@@ -151,12 +151,13 @@ mod tests {
         fn every_number_round_trips_and_stays_short(bits in any::<u64>()) {
             let x = f64::from_bits(bits);
             let text = Number(x).to_string();
-            prop_assert!(text.len() <= 24, "{text}");
+            // Positional down to 1e-7: at most 26 characters (`-0.00000012345678901234566`).
+            prop_assert!(text.len() <= 26, "{text}");
             if x.is_finite() {
                 prop_assert_eq!(text.parse::<f64>().unwrap(), x);
             }
             let text = Significant(x, 4).to_string();
-            prop_assert!(text.len() <= 24, "{text}");
+            prop_assert!(text.len() <= 26, "{text}");
             if x.is_finite() {
                 let back: f64 = text.parse().unwrap();
                 prop_assert!((back - x).abs() <= 1e-3 * x.abs(), "{x} -> {text}");

@@ -347,7 +347,10 @@ pub enum MeshProblem {
         coordinate: f64,
     },
     /// The `scale` attribute is not three positive, finite numbers.
-    #[error("scale [{} {} {}] must be three positive, finite numbers", scale[0], scale[1], scale[2])]
+    #[error(
+        "scale [{} {} {}] must be three positive, finite numbers",
+        nullspace_fmt::Number(scale[0]), nullspace_fmt::Number(scale[1]), nullspace_fmt::Number(scale[2])
+    )]
     InvalidScale {
         /// The scale as read.
         scale: [f64; 3],

@@ -27,11 +27,14 @@ pub const MAX_MESH_BYTES: u64 = 128 << 20;
 /// The largest manifest, SRDF, scenario or other text file read (16 MiB).
 pub const MAX_TEXT_BYTES: u64 = 16 << 20;
 
-/// The OS error of a loop of symbolic links (`ELOOP`).
+/// The OS error of a loop of symbolic links (`ELOOP`): 40 on Linux, 62 on macOS and the BSDs;
+/// none elsewhere.
 #[cfg(target_os = "linux")]
-const ELOOP: i32 = 40;
-#[cfg(not(target_os = "linux"))]
-const ELOOP: i32 = 62;
+const ELOOP: Option<i32> = Some(40);
+#[cfg(all(unix, not(target_os = "linux")))]
+const ELOOP: Option<i32> = Some(62);
+#[cfg(not(unix))]
+const ELOOP: Option<i32> = None;
 
 /// Why an input file could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -64,7 +67,7 @@ pub enum FileError {
         path: PathBuf,
     },
     /// The file is larger than its kind's cap.
-    #[error("{}: is {}, more than the {} {what} may have", path.display(), mebibytes(*size), mebibytes(*max))]
+    #[error("{}: is {}, more than the {} {what} may have", path.display(), size_against(*size, *max), mebibytes(*max))]
     TooLarge {
         /// The path.
         path: PathBuf,
@@ -112,9 +115,21 @@ impl FileError {
         match source.kind() {
             ErrorKind::NotFound => FileError::NotFound { path },
             ErrorKind::IsADirectory => FileError::Folder { path },
-            _ if source.raw_os_error() == Some(ELOOP) => FileError::SymlinkLoop { path },
+            _ if ELOOP.is_some() && source.raw_os_error() == ELOOP => {
+                FileError::SymlinkLoop { path }
+            }
             _ => FileError::Io { path, source },
         }
+    }
+}
+
+/// `size` in MiB, or in bytes when the MiB would read as the cap itself.
+fn size_against(size: u64, max: u64) -> String {
+    let shown = mebibytes(size);
+    if shown == mebibytes(max) {
+        format!("{size} bytes")
+    } else {
+        shown
     }
 }
 

@@ -57,8 +57,8 @@ pub fn pose_of(m: &[f64]) -> Result<Isometry3<f64>, String> {
     if orthogonality > 1e-6 || r.determinant() < 0.0 {
         return Err(format!(
             "the rotation block is not a rotation (|R^T R - I| = {orthogonality:.1e}, det R = \
-             {:.3})",
-            r.determinant()
+             {})",
+            nullspace_fmt::Significant(r.determinant(), 4)
         ));
     }
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));

@@ -239,11 +239,9 @@ pub fn csv_header(axes: &[Axis]) -> String {
 pub fn csv_row(index: usize, count: usize, values: &[String], summary: &Summary) -> String {
     let mut row = vec![index.to_string(), folder(index, count)];
     row.extend(values.iter().cloned());
-    row.extend(
-        COLUMNS
-            .iter()
-            .map(|c| (c.value)(summary).map_or(String::new(), |v| v.to_string())),
-    );
+    row.extend(COLUMNS.iter().map(|c| {
+        (c.value)(summary).map_or(String::new(), |v| nullspace_fmt::Number(v).to_string())
+    }));
     csv_line(row)
 }
 

@@ -144,7 +144,11 @@ impl TimeExpression {
             .eval(&values[..self.arity])
             .map_err(|e| SimError::Expression {
                 field: self.field.clone(),
-                message: format!("cannot evaluate `{}` at t = {t}: {e}", self.source),
+                message: format!(
+                    "cannot evaluate `{}` at t = {}: {e}",
+                    self.source,
+                    nullspace_fmt::Number(t)
+                ),
             })
     }
 }

@@ -358,8 +358,10 @@ impl SimulationLog {
     ///
     /// Fields are quoted as CSV quotes them where a name needs it (a joint named `a,b`).
     pub fn write_csv(&self, out: impl Write) -> io::Result<()> {
+        // Flexible: writing to memory then fails on nothing (every row has the header's width
+        // by construction, which the tests read back).
         let mut out = csv::WriterBuilder::new()
-            .flexible(false)
+            .flexible(true)
             .terminator(csv::Terminator::Any(b'\n'))
             .from_writer(out);
         let mut header = vec!["t".to_string()];

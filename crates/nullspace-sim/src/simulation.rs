@@ -165,7 +165,12 @@ impl Simulation {
             .filter_map(|i| controller.stacked_task(i))
             .map(|(task, _)| task.rows())
             .sum();
-        let bytes = SimulationLog::memory_estimate(model.nq(), model.nv(), task_rows, steps + 1);
+        let bytes = SimulationLog::memory_estimate(
+            model.nq(),
+            model.nv(),
+            task_rows,
+            steps.saturating_add(1),
+        );
         if bytes > MAX_LOG_BYTES {
             return Err(SimError::LogTooLarge {
                 steps,
@@ -305,8 +310,8 @@ impl Simulation {
             None => TaskKind::Position,
         };
         let settings = faults.as_ref().map(|h| h.injector.faults().clone());
-        let mut log =
-            SimulationLog::new(model.as_ref(), kind, period, steps + 1).with_extra(extra, settings);
+        let mut log = SimulationLog::new(model.as_ref(), kind, period, steps.saturating_add(1))
+            .with_extra(extra, settings);
         if stack {
             log = log.with_tasks(task_columns(&controller));
         }

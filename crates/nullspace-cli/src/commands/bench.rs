@@ -189,8 +189,9 @@ fn table(header: &Value, cases: &[Case], build: &str) -> String {
             .filter_map(|c| c.stats.map(|s| s.1))
             .fold(0.0, f64::max);
         out += &format!(
-            "  T0 = {period:.0} us: the slowest p99 is {:.2}% of the period\n",
-            100.0 * worst / period
+            "  T0 = {} us: the slowest p99 is {}% of the period\n",
+            nullspace_fmt::Fixed(period, 0),
+            nullspace_fmt::Fixed(100.0 * worst / period, 2)
         );
     }
     out
@@ -254,8 +255,9 @@ fn bench_scenario(
         header["name"] = json!(summary.scenario);
         header["period_us"] = json!(period * 1e6);
         header["states"] = json!(format!(
-            "{} steps of its own run, T0 = {period} s",
-            log.rows()
+            "{} steps of its own run, T0 = {} s",
+            log.rows(),
+            nullspace_fmt::Number(period)
         ));
         match solver {
             SolverKind::PseudoInverse => {

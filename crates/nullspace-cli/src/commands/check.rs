@@ -29,8 +29,8 @@ pub fn check_text(robot: &Robot) -> Result<String, CliError> {
         let _ = writeln!(
             out,
             "wheels radius {} m, track width {} m, {limit}",
-            drive.radius(),
-            drive.track_width()
+            nullspace_fmt::Number(drive.radius()),
+            nullspace_fmt::Number(drive.track_width())
         );
     }
     let _ = writeln!(out, "tip    link `{}`", chain.tip_link);
@@ -236,14 +236,20 @@ fn hull_size(body: &nullspace_objectives::Body) -> String {
     };
     let mut vertices = if hull.vertices < hull.exact_vertices {
         format!(
-            "{} vertices (of {}, dilated {:.4} m)",
-            hull.vertices, hull.exact_vertices, hull.border
+            "{} vertices (of {}, dilated {} m)",
+            hull.vertices,
+            hull.exact_vertices,
+            Fixed(hull.border, 4)
         )
     } else {
         format!("{} vertices", hull.vertices)
     };
     if hull.thickening > 0.0 {
-        let _ = write!(vertices, " (flat mesh, thickened {:.4} m)", hull.thickening);
+        let _ = write!(
+            vertices,
+            " (flat mesh, thickened {} m)",
+            Fixed(hull.thickening, 4)
+        );
     }
     format!("{vertices}, {box_sides}")
 }

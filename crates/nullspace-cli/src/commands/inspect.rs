@@ -92,8 +92,8 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
     );
     let _ = writeln!(
         out,
-        "manipulability (position rows) {:.6}",
-        value["manipulability"].as_f64().unwrap_or(0.0)
+        "manipulability (position rows) {}",
+        nullspace_fmt::Fixed(value["manipulability"].as_f64().unwrap_or(0.0), 6)
     );
     let _ = writeln!(
         out,
@@ -106,7 +106,12 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
                 .as_array()
                 .into_iter()
                 .flatten()
-                .map(|x| format!("{:>9.4}", x.as_f64().unwrap_or(0.0)))
+                .map(|x| {
+                    format!(
+                        "{:>9}",
+                        nullspace_fmt::Fixed(x.as_f64().unwrap_or(0.0), 4).to_string()
+                    )
+                })
                 .collect();
             let _ = writeln!(out, "  {}", cells.join(" "));
         }

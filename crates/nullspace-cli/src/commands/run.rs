@@ -169,13 +169,13 @@ pub fn run(options: &RunOptions) -> Result<String, CliError> {
 fn settled(stats: &nullspace_sim::ErrorStats, unit: &str) -> String {
     match stats.max_after_settling {
         Some(max) => format!(
-            "max after {:.1} s {} {unit}",
-            stats.settle_time,
+            "max after {} s {} {unit}",
+            Fixed(stats.settle_time, 1),
             Fixed(max, 6)
         ),
         None => format!(
-            "(run shorter than the {:.1} s settling time)",
-            stats.settle_time
+            "(run shorter than the {} s settling time)",
+            Fixed(stats.settle_time, 1)
         ),
     }
 }

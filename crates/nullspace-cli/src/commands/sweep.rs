@@ -54,6 +54,9 @@ pub struct SweepOptions {
 /// every point's files are held in memory until the sweep's folder is written.
 pub const DEFAULT_MAX_POINTS: usize = 1000;
 
+/// About what a point's figures and `report.html` take in memory with `--plots`.
+const PLOT_BYTES: u64 = 4 << 20;
+
 /// One point's result: its grid values, its summary and its files (under `point-NNN/`).
 pub struct Point {
     /// The grid values, one per axis.
@@ -138,19 +141,66 @@ fn check_size(options: &SweepOptions, axes: &[Axis], count: usize) -> Result<(),
         values: point_values(axes, &first),
         source: Box::new(e.into()),
     })?;
-    let spec = &scenario.spec;
-    // Scenario::load has checked the run length.
-    let steps = nullspace_sim::step_count(spec.duration, spec.period, spec.max_steps).unwrap_or(0);
     let robot: &dyn nullspace_kinematics::KinematicModel = scenario.robot.as_ref();
     let (nq, nv) = (robot.nq(), robot.nv());
-    let per_point =
-        nullspace_sim::SimulationLog::memory_estimate(nq, nv, 6 * spec.tasks.len(), steps + 1);
-    let bytes = per_point.saturating_mul(count as u64);
+    let task_rows = 6 * scenario.spec.tasks.len().max(1) + nq;
+    // Every point's run length, from its overrides of the file (a point whose overrides fail
+    // fails when it runs); each point's files are held until the folder is written.
+    let text = nullspace_kinematics::read_text(
+        &options.scenario,
+        nullspace_kinematics::MAX_TEXT_BYTES,
+        "a scenario",
+    )
+    .map_err(nullspace_kinematics::KinematicsError::from)?;
+    let table: toml::Table = toml::from_str(&text).unwrap_or_default();
+    let (mut bytes, mut longest) = (0u64, 0usize);
+    for i in 0..count {
+        let sets = nullspace_scenario::sweep::assignments(
+            &options.sets,
+            axes,
+            &point(axes, i).unwrap_or_default(),
+        );
+        let mut point_table = table.clone();
+        if sets
+            .iter()
+            .any(|s| nullspace_scenario::overrides::apply(&mut point_table, s).is_err())
+        {
+            continue;
+        }
+        let number = |key: &str, default: f64| {
+            point_table.get(key).map_or(Some(default), |v| {
+                v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+            })
+        };
+        let (Some(duration), Some(period), Some(max_steps)) = (
+            number("duration", 0.0),
+            number("period", 1.0),
+            number("max_steps", nullspace_sim::DEFAULT_MAX_STEPS as f64),
+        ) else {
+            continue;
+        };
+        let Ok(steps) = nullspace_sim::step_count(duration, period, max_steps as usize) else {
+            continue;
+        };
+        longest = longest.max(steps);
+        let mut point_bytes = nullspace_sim::SimulationLog::memory_estimate(
+            nq,
+            nv,
+            task_rows,
+            steps.saturating_add(1),
+        );
+        if options.plots {
+            // The figures and report.html (three.js inlined) of a point.
+            point_bytes = point_bytes.saturating_add(PLOT_BYTES);
+        }
+        bytes = bytes.saturating_add(point_bytes);
+    }
+    let steps = longest;
     if bytes > nullspace_sim::MAX_LOG_BYTES {
         return Err(CliError::Option {
             option: "--grid",
             message: format!(
-                "the grid has {size} of {steps} steps each: their files would take about {} GiB \
+                "the grid has {size} of up to {steps} steps: their files would take about {} GiB \
                  in memory until the sweep is written, more than the {} GiB a run may use; \
                  sweep fewer points or shorter runs",
                 nullspace_fmt::Significant(bytes as f64 / f64::from(1u32 << 30), 3),

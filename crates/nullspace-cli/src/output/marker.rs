@@ -17,9 +17,39 @@ use crate::CliError;
 struct MarkerFile {
     /// The version of nullspace that wrote the folder.
     nullspace: String,
+    /// Whether the run finished moving its files (false while it moves them, and after a run
+    /// killed meanwhile: then `files` lists the old and the new files).
+    #[serde(default = "finished")]
+    complete: bool,
     /// Every file it wrote, relative to the folder, with `/` between components.
     files: BTreeSet<String>,
 }
+
+fn finished() -> bool {
+    true
+}
+
+/// Whether `name` is a plain path inside the folder (no `..`, `.`, root or prefix) that is
+/// none of ours.
+fn inside(name: &str) -> bool {
+    let path = Path::new(name);
+    !name.is_empty()
+        && path
+            .components()
+            .all(|c| matches!(c, std::path::Component::Normal(_)))
+        && !is_ours_by_name(name.split('/').next().unwrap_or_default())
+}
+
+/// The names nullspace gives its own entries of an output folder.
+pub(super) fn is_ours_by_name(name: &str) -> bool {
+    name == STAGING
+        || name == MARKER
+        || name == format!("{MARKER}.new")
+        || name == format!("{MARKER}.lock")
+}
+
+/// The largest marker read (a marker lists file names: a few kilobytes).
+const MARKER_BYTES: u64 = 16 << 20;
 
 /// What a folder holds of ours before a run replaces it.
 #[derive(Debug)]
@@ -37,10 +67,20 @@ impl Previous {
     /// Reads the marker of `dir`; a folder that holds anything but has no marker is refused.
     pub(super) fn read(dir: &Path) -> Result<Self, CliError> {
         let marker = dir.join(MARKER);
-        match fs::read(&marker) {
+        let read = nullspace_kinematics::read_bytes(&marker, MARKER_BYTES, "an output marker");
+        match read {
             Ok(bytes) if bytes.iter().all(u8::is_ascii_whitespace) => Ok(Previous::Unlisted),
             Ok(bytes) => match serde_json::from_slice::<MarkerFile>(&bytes) {
-                Ok(file) => Ok(Previous::Listed(file.files)),
+                Ok(file) => match file.files.iter().find(|f| !inside(f)) {
+                    None => Ok(Previous::Listed(file.files)),
+                    Some(bad) => Err(refuse(
+                        dir,
+                        format!(
+                            "its {MARKER} lists `{bad}`, which is not a file inside the \
+                             folder, so nothing in it is replaced; choose another output folder"
+                        ),
+                    )),
+                },
                 Err(_) => Err(refuse(
                     dir,
                     format!(
@@ -49,7 +89,7 @@ impl Previous {
                     ),
                 )),
             },
-            Err(e) if e.kind() == ErrorKind::NotFound => {
+            Err(nullspace_kinematics::FileError::NotFound { .. }) => {
                 let foreign = entries(dir)?;
                 if foreign.is_empty() {
                     Ok(Previous::Empty)
@@ -64,7 +104,7 @@ impl Previous {
                     ))
                 }
             }
-            Err(e) => Err(io_error(&marker)(e)),
+            Err(e) => Err(refuse(dir, format!("its {MARKER} cannot be read: {e}"))),
         }
     }
 
@@ -107,11 +147,18 @@ impl Previous {
                     !self.owns(&prefix, new)
                 };
                 if clash {
+                    let legacy = match self {
+                        Previous::Unlisted => {
+                            " (the folder's marker is from an earlier version of nullspace, \
+                             which did not list the files it wrote)"
+                        }
+                        _ => "",
+                    };
                     return Err(refuse(
                         dir,
                         format!(
-                            "`{prefix}` is not a file nullspace wrote, and this run would replace \
-                             it with its `{name}`; move it, or choose another output folder"
+                            "`{prefix}` is not a file nullspace wrote{legacy}, and this run would \
+                             replace it with its `{name}`; move it, or choose another output folder"
                         ),
                     ));
                 }
@@ -152,7 +199,7 @@ fn entries(dir: &Path) -> Result<Vec<String>, CliError> {
     for entry in fs::read_dir(dir).map_err(io_error(dir))? {
         let name = entry.map_err(io_error(dir))?.file_name();
         let name = name.to_string_lossy().into_owned();
-        if name != STAGING && !name.starts_with(MARKER) {
+        if !is_ours_by_name(&name) {
             names.push(name);
         }
     }
@@ -170,14 +217,19 @@ fn sample(names: &[String]) -> String {
 }
 
 /// Writes the marker listing `files`, replacing the old one in one rename.
-pub(super) fn write(dir: &Path, files: &BTreeSet<String>) -> Result<(), CliError> {
+pub(super) fn write(dir: &Path, files: &BTreeSet<String>, complete: bool) -> Result<(), CliError> {
     let contents = MarkerFile {
         nullspace: env!("CARGO_PKG_VERSION").into(),
+        complete,
         files: files.clone(),
     };
     let mut bytes = serde_json::to_vec_pretty(&contents).unwrap_or_default();
     bytes.push(b'\n');
     let fresh: PathBuf = dir.join(format!("{MARKER}.new"));
+    match fs::remove_file(&fresh) {
+        Err(e) if e.kind() != ErrorKind::NotFound => return Err(io_error(&fresh)(e)),
+        _ => {}
+    }
     super::write_synced(&fresh, &bytes)?;
     fs::rename(&fresh, dir.join(MARKER)).map_err(io_error(dir))
 }

@@ -1,5 +1,5 @@
-//! Writing a command's output folder: all of a run's files or none, never a file we did not
-//! write, also when several runs write to the same folder at once.
+//! Writing a command's output folder: never a file we did not write, and one run's files
+//! whole once it is done, also when several runs write to the same folder at once.
 //!
 //! A folder is ours only when it holds our marker [`MARKER`], which lists the files the last
 //! run wrote there. A run
@@ -8,14 +8,16 @@
 //!    would replace a file or folder the marker does not list;
 //! 2. writes every file into a staging folder inside the target (the same file system, so
 //!    that the target may be a mount point: the folder itself is never renamed);
-//! 3. then lists old and new files in the marker, removes the old files this run does not
-//!    write, moves each new file into place (one rename each) and lists only the new files.
+//! 3. then lists old and new files in the marker (marked incomplete), removes the old files this
+//!    run does not write, moves each new file into place (one rename each; `summary.json`,
+//!    `comparison.json` and `sweep.csv` last) and lists only the new files, complete.
 //!
 //! Steps 1 to 3 hold an exclusive lock on the folder, so concurrent runs take turns and the
 //! folder ends with one run's files. A file the marker does not list (a user's notes, a
-//! folder of their own) is never moved, replaced or deleted. A run that fails before step 3
-//! leaves the folder as it was; one interrupted in step 3 leaves a marker that lists every
-//! file it may have written, so that the next run replaces them all.
+//! folder of their own) is never moved, replaced or deleted, and neither is anything reached
+//! through a symbolic link. A run that fails before step 3 leaves the folder as it was; a
+//! reader during step 3, or after a run killed in it, sees the marker's `complete: false`, and
+//! the next run replaces every file that marker lists.
 
 use std::collections::BTreeSet;
 use std::fs;
@@ -33,6 +35,16 @@ pub const MARKER: &str = ".nullspace-output";
 
 /// The folder, inside the output folder, where a run writes its files before moving them.
 const STAGING: &str = ".nullspace-staging";
+
+/// The file every staging folder holds first, so that one left by a run that died is told
+/// from a folder of the same name that is not ours.
+const STAGING_OWNER: &str = ".nullspace-staging-of-a-run";
+
+/// The files whose presence says a run is done: moved into place last.
+const LAST: [&str; 3] = ["summary.json", "comparison.json", "sweep.csv"];
+
+/// How often a run looks again for the folder it locked when another run removed it.
+const LOCK_ATTEMPTS: usize = 16;
 
 /// Writes `files` (path relative to `dir`, contents) into `dir`, replacing an earlier run's.
 ///
@@ -57,11 +69,7 @@ fn install(dir: &Path, files: &[(PathBuf, Vec<u8>)], names: &[String]) -> Result
     let new: BTreeSet<String> = names.iter().cloned().collect();
     previous.check_clashes(dir, &new)?;
     let staging = dir.join(STAGING);
-    // Only a run holding the lock stages, so one found here was left by a run that died.
-    match fs::remove_dir_all(&staging) {
-        Err(e) if e.kind() != ErrorKind::NotFound => return Err(io_error(&staging)(e)),
-        _ => {}
-    }
+    clear_staging(dir, &staging)?;
     if let Err(e) = stage(&staging, files) {
         let _ = fs::remove_dir_all(&staging);
         return Err(e);
@@ -69,11 +77,20 @@ fn install(dir: &Path, files: &[(PathBuf, Vec<u8>)], names: &[String]) -> Result
     let stale: Vec<&String> = previous.listed().filter(|f| !new.contains(*f)).collect();
     let mut both = new.clone();
     both.extend(stale.iter().map(|f| (*f).clone()));
-    marker::write(dir, &both)?;
+    marker::write(dir, &both, false)?;
     for name in stale {
         remove_file_and_empty_folders(dir, name);
     }
-    for ((relative, _), name) in files.iter().zip(names) {
+    let mut order: Vec<usize> = (0..files.len()).collect();
+    order.sort_by_key(|&i| {
+        let last = files[i]
+            .0
+            .file_name()
+            .is_some_and(|f| LAST.iter().any(|l| f == *l));
+        (last, i)
+    });
+    for i in order {
+        let (relative, name) = (&files[i].0, &names[i]);
         let target = dir.join(relative);
         if fs::symlink_metadata(&target).is_ok_and(|m| m.is_dir()) {
             // check_clashes found only our files in it.
@@ -84,9 +101,27 @@ fn install(dir: &Path, files: &[(PathBuf, Vec<u8>)], names: &[String]) -> Result
         }
         fs::rename(staging.join(name), &target).map_err(io_error(&target))?;
     }
-    marker::write(dir, &new)?;
+    marker::write(dir, &new, true)?;
     let _ = fs::remove_dir_all(&staging);
     Ok(())
+}
+
+/// Removes a staging folder left by a run that died (it holds [`STAGING_OWNER`]); anything
+/// else by that name is not ours, and the run is refused.
+fn clear_staging(dir: &Path, staging: &Path) -> Result<(), CliError> {
+    match fs::symlink_metadata(staging) {
+        Err(e) if e.kind() == ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(io_error(staging)(e)),
+        Ok(m) if m.is_dir() && staging.join(STAGING_OWNER).is_file() => {
+            fs::remove_dir_all(staging).map_err(io_error(staging))
+        }
+        Ok(_) => Err(refuse(
+            dir,
+            format!(
+                "holds a `{STAGING}` that nullspace did not make; move it, or choose another output folder"
+            ),
+        )),
+    }
 }
 
 /// The files' paths as the marker lists them; each must be a plain relative path.
@@ -166,9 +201,17 @@ fn remove_empty_up_to(inner: &Path, outermost: &Path) {
     }
 }
 
-/// Removes `dir/name` (a file of ours) and then each folder on its way that is left empty.
+/// Removes `dir/name` (a file of ours) and then each folder on its way that is left empty;
+/// nothing when a folder on the way is a symbolic link (what it points to is not ours).
 fn remove_file_and_empty_folders(dir: &Path, name: &str) {
     let path = dir.join(name);
+    let mut folder = path.parent();
+    while let Some(f) = folder.filter(|f| *f != dir) {
+        if !fs::symlink_metadata(f).is_ok_and(|m| m.file_type().is_dir()) {
+            return;
+        }
+        folder = f.parent();
+    }
     if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) && fs::remove_file(&path).is_ok() {
         let mut folder = path.parent();
         while let Some(f) = folder.filter(|f| *f != dir && fs::remove_dir(f).is_ok()) {
@@ -180,6 +223,7 @@ fn remove_file_and_empty_folders(dir: &Path, name: &str) {
 /// Writes every file into the fresh folder `staging`.
 fn stage(staging: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<(), CliError> {
     fs::create_dir(staging).map_err(io_error(staging))?;
+    write_synced(&staging.join(STAGING_OWNER), b"")?;
     for (name, contents) in files {
         let target = staging.join(name);
         if let Some(folder) = target.parent() {
@@ -190,19 +234,38 @@ fn stage(staging: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Creates `path` with `contents`, on disk before it returns.
+/// Creates `path` (which must not exist: a symbolic link planted there is never followed)
+/// with `contents`, on disk before it returns.
 pub(super) fn write_synced(path: &Path, contents: &[u8]) -> Result<(), CliError> {
-    let mut file = fs::File::create(path).map_err(io_error(path))?;
+    let mut file = fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)
+        .map_err(io_error(path))?;
     file.write_all(contents).map_err(io_error(path))?;
     file.sync_all().map_err(io_error(path))
 }
 
 /// An exclusive lock on the folder itself (released when dropped): nothing is added to it.
+/// A run that waited may find the folder it locked removed meanwhile (a run that created it
+/// and failed): it makes the folder again and locks that one.
 #[cfg(unix)]
 fn lock(dir: &Path) -> Result<fs::File, CliError> {
-    let handle = fs::File::open(dir).map_err(io_error(dir))?;
-    handle.lock().map_err(io_error(dir))?;
-    Ok(handle)
+    use std::os::unix::fs::MetadataExt;
+    for _ in 0..LOCK_ATTEMPTS {
+        let handle = fs::File::open(dir).map_err(io_error(dir))?;
+        handle.lock().map_err(io_error(dir))?;
+        let locked = handle.metadata().map_err(io_error(dir))?;
+        match fs::metadata(dir) {
+            Ok(now) if (now.dev(), now.ino()) == (locked.dev(), locked.ino()) => return Ok(handle),
+            Ok(_) => {}
+            Err(e) if e.kind() == ErrorKind::NotFound => {
+                fs::create_dir_all(dir).map_err(io_error(dir))?;
+            }
+            Err(e) => return Err(io_error(dir)(e)),
+        }
+    }
+    Err(refuse(dir, "other runs kept removing it; try again".into()))
 }
 
 /// Where a folder cannot be opened as a file, the lock is a file in it, named like the marker.

@@ -197,3 +197,71 @@ fn concurrent_writers_each_leave_one_complete_output() {
     assert_eq!(names(&dir), [MARKER, "a", "table.md"]);
     assert_eq!(fs::read_dir(root.path()).unwrap().count(), 1);
 }
+
+#[test]
+fn a_marker_listing_paths_outside_the_folder_is_refused() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("out");
+    let outside = root.path().join("thesis.tex");
+    fs::write(&outside, b"mine").unwrap();
+    for listed in [
+        "../thesis.tex",
+        outside.to_str().unwrap(),
+        "a/../../thesis.tex",
+        ".nullspace-staging",
+    ] {
+        fs::create_dir_all(&dir).unwrap();
+        let marker = format!("{{\"nullspace\": \"0.1.0\", \"files\": [{listed:?}]}}");
+        fs::write(dir.join(MARKER), marker).unwrap();
+        let err = write_all(&dir, &files("1")).unwrap_err().to_string();
+        assert!(
+            err.contains("not a file inside the folder"),
+            "{listed}: {err}"
+        );
+        assert_eq!(fs::read(&outside).unwrap(), b"mine");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn nothing_is_reached_through_a_symbolic_link() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("out");
+    let archive = root.path().join("archive");
+    write_all(&dir, &[(PathBuf::from("qp/summary.json"), b"1".to_vec())]).unwrap();
+    // The user archives the run's folder and leaves a link in its place.
+    fs::rename(dir.join("qp"), &archive).unwrap();
+    std::os::unix::fs::symlink(&archive, dir.join("qp")).unwrap();
+    write_all(&dir, &[(PathBuf::from("table.md"), b"2".to_vec())]).unwrap();
+    assert_eq!(fs::read(archive.join("summary.json")).unwrap(), b"1");
+    // A link planted where the marker is written is replaced, not written through.
+    let victim = root.path().join("victim.txt");
+    fs::write(&victim, b"mine").unwrap();
+    std::os::unix::fs::symlink(&victim, dir.join(format!("{MARKER}.new"))).unwrap();
+    write_all(&dir, &[(PathBuf::from("table.md"), b"3".to_vec())]).unwrap();
+    assert_eq!(fs::read(&victim).unwrap(), b"mine");
+    assert_eq!(fs::read(dir.join("table.md")).unwrap(), b"3");
+}
+
+#[test]
+fn a_staging_folder_that_is_not_ours_is_kept() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("out");
+    write_all(&dir, &files("1")).unwrap();
+    fs::create_dir(dir.join(STAGING)).unwrap();
+    fs::write(dir.join(STAGING).join("mine.txt"), b"mine").unwrap();
+    let err = write_all(&dir, &files("2")).unwrap_err().to_string();
+    assert!(err.contains("did not make"), "{err}");
+    assert_eq!(
+        fs::read(dir.join(STAGING).join("mine.txt")).unwrap(),
+        b"mine"
+    );
+    // One left by a run that died is ours, and cleared.
+    fs::remove_dir_all(dir.join(STAGING)).unwrap();
+    fs::create_dir(dir.join(STAGING)).unwrap();
+    fs::write(dir.join(STAGING).join(STAGING_OWNER), b"").unwrap();
+    write_all(&dir, &files("3")).unwrap();
+    assert!(!dir.join(STAGING).exists());
+    let marker = fs::read_to_string(dir.join(MARKER)).unwrap();
+    assert!(marker.contains("\"complete\": true"), "{marker}");
+}

@@ -61,7 +61,9 @@ fn attributes(parent: &str, name: &str) -> &'static [Attribute] {
             ("k_position", Number, false),
             ("k_velocity", Number, true),
         ],
-        (_, "origin") => &[("xyz", Numbers(3), false), ("rpy", Numbers(3), false)],
+        ("joint" | "visual" | "collision" | "inertial", "origin") => {
+            &[("xyz", Numbers(3), false), ("rpy", Numbers(3), false)]
+        }
         ("inertial", "mass") => &[("value", Number, true)],
         ("inertial", "inertia") => &[
             ("ixx", Number, true),
@@ -94,17 +96,21 @@ fn required_children(parent: &str, name: &str) -> &'static [&'static str] {
 
 /// What is wrong with `value` for an attribute of kind `kind`, if anything.
 fn problem(kind: Kind, value: &str) -> Option<String> {
+    // As urdf-rs reads a vector: the words that are numbers, which must be `n`.
     let numbers = |n: usize| {
-        let parts: Vec<&str> = value.split_whitespace().collect();
-        let all_numbers = parts.iter().all(|p| p.parse::<f64>().is_ok());
-        (parts.len() != n || !all_numbers).then(|| match n {
-            1 => format!("`{value}` is not a number"),
-            _ => format!("`{value}` is not {n} numbers separated by spaces"),
-        })
+        let count = value
+            .split_whitespace()
+            .filter(|p| p.parse::<f64>().is_ok())
+            .count();
+        (count != n).then(|| format!("`{value}` holds {count} numbers, not {n}"))
     };
     match kind {
         Kind::Text => None,
-        Kind::Number => numbers(1),
+        Kind::Number => value
+            .trim()
+            .parse::<f64>()
+            .is_err()
+            .then(|| format!("`{value}` is not a number")),
         Kind::Numbers(n) => numbers(n),
         Kind::JointType => (!JOINT_TYPES.contains(&value))
             .then(|| format!("`{value}` is not a joint type ({})", JOINT_TYPES.join(", "))),
@@ -199,7 +205,7 @@ mod tests {
             ),
             (
                 "<joint name=\"j\" type=\"fixed\">\n<origin xyz=\"0.2 zero 0\"/><parent link=\"a\"/><child link=\"b\"/></joint>",
-                "joint `j` <origin> `xyz`: `0.2 zero 0` is not 3 numbers",
+                "joint `j` <origin> `xyz`: `0.2 zero 0` holds 2 numbers, not 3",
             ),
             (
                 "<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><limit lower=\"x\" velocity=\"1\"/></joint>",
@@ -219,7 +225,7 @@ mod tests {
         let (_, _, message) = diagnose(link).unwrap();
         assert_eq!(
             message,
-            "link `a` <box> `size`: `1 1` is not 3 numbers separated by spaces"
+            "link `a` <box> `size`: `1 1` holds 2 numbers, not 3"
         );
         assert_eq!(diagnose(&urdf("")), None);
     }

@@ -12,6 +12,29 @@ use nalgebra::Point3;
 use super::xml_depth::first_too_deep;
 use crate::{MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshPoints, MeshProblem};
 
+/// The text of an XML file as UTF-8 for the depth guard: UTF-16 (which mesh-loader reads, by
+/// its byte-order mark) decoded, anything else as it is.
+fn utf8_of(bytes: &[u8]) -> std::borrow::Cow<'_, [u8]> {
+    let units = |big: bool| {
+        bytes[2..].chunks_exact(2).map(move |c| {
+            if big {
+                u16::from_be_bytes([c[0], c[1]])
+            } else {
+                u16::from_le_bytes([c[0], c[1]])
+            }
+        })
+    };
+    let decoded = match bytes.get(..2) {
+        Some([0xFE, 0xFF]) => char::decode_utf16(units(true)),
+        Some([0xFF, 0xFE]) => char::decode_utf16(units(false)),
+        _ => return bytes.into(),
+    };
+    let text: String = decoded
+        .map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER))
+        .collect();
+    text.into_bytes().into()
+}
+
 /// The bytes of an STL file as mesh-loader must see them, told binary from ASCII as coal,
 /// assimp and MuJoCo tell them: binary when the size is the one its triangle count gives
 /// (84 + 50 per triangle), even if the free-text header starts with `solid`; ASCII when the
@@ -28,7 +51,8 @@ fn stl_for_the_loader(bytes: &[u8]) -> Result<std::borrow::Cow<'_, [u8]>, String
         copy[..80].fill(b' ');
         return Ok(copy.into());
     }
-    if binary || starts_solid {
+    // A `solid` header on a file whose size disagrees with its count is ASCII only if it is text.
+    if binary || (starts_solid && bytes.is_ascii()) {
         return Ok(bytes.into());
     }
     match count {
@@ -216,7 +240,7 @@ impl MeshPoints {
                 stl.as_ref()
             }
             "COLLADA" => {
-                if let Some((line, column)) = first_too_deep(bytes, MAX_XML_DEPTH) {
+                if let Some((line, column)) = first_too_deep(&utf8_of(bytes), MAX_XML_DEPTH) {
                     return Err(corrupt(format!(
                         "line {line}, column {column}: elements nest more than {MAX_XML_DEPTH} \
                          levels deep (the COLLADA reader recurses once per level)"

@@ -59,15 +59,18 @@ impl UrdfDocument {
         })?;
         let robot = urdf_rs::read_from_string(text).map_err(|err| KinematicsError::UrdfParse {
             path: path.clone(),
-            message: match diagnose::diagnose(text) {
-                Some((line, column, message)) => format!("line {line}, column {column}: {message}"),
+            message: {
                 // urdf-rs prefixes its own messages with `custom: `, which says nothing.
-                None => {
-                    let message = err.to_string();
-                    message
-                        .strip_prefix("custom: ")
-                        .unwrap_or(&message)
-                        .to_string()
+                let theirs = err.to_string();
+                let theirs = theirs
+                    .strip_prefix("custom: ")
+                    .unwrap_or(&theirs)
+                    .to_string();
+                match diagnose::diagnose(text) {
+                    Some((line, column, ours)) => {
+                        format!("line {line}, column {column}: {ours} (urdf-rs: {theirs})")
+                    }
+                    None => theirs,
                 }
             },
         })?;

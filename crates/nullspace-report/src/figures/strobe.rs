@@ -111,7 +111,7 @@ fn tagged(name: &str, run: &str, runs: usize) -> String {
 
 /// `t` rounded to milliseconds, without trailing zeros (`2.5`, `1`).
 fn seconds(t: f64) -> String {
-    let text = format!("{t:.3}");
+    let text = nullspace_fmt::Fixed(t, 3).to_string();
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 

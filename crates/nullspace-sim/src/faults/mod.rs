@@ -109,7 +109,10 @@ impl Faults {
         if !(self.drop_rate >= 0.0 && self.drop_rate < 1.0) {
             return fail(
                 "drop_rate".into(),
-                format!("is {}; it must lie in [0, 1)", self.drop_rate),
+                format!(
+                    "is {}; it must lie in [0, 1)",
+                    nullspace_fmt::Number(self.drop_rate)
+                ),
             );
         }
         if let Some(pattern) = &self.drop_pattern {
@@ -132,8 +135,9 @@ impl Faults {
             return fail(
                 "period_jitter".into(),
                 format!(
-                    "is {} s; it must be finite, >= 0 and below the period T0 = {period} s",
-                    self.period_jitter
+                    "is {} s; it must be finite, >= 0 and below the period T0 = {} s",
+                    nullspace_fmt::Number(self.period_jitter),
+                    nullspace_fmt::Number(period)
                 ),
             );
         }
