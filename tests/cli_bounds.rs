@@ -120,7 +120,7 @@ fn huge_values_give_finite_metrics_and_short_numbers() {
     let dir = tempfile::tempdir().unwrap();
     for (set, key) in [
         ("task.trajectory.x=\"1e200\"", "tracking_error"),
-        ("faults.h_noise=1e300", "faults"),
+        ("faults.h_noise=1e11", "faults"),
     ] {
         let out = dir.path().join(key);
         let (ok, stdout, stderr) = run(&[
@@ -146,7 +146,7 @@ fn huge_values_give_finite_metrics_and_short_numbers() {
             _ => &summary["tracking_error"]["max"],
         };
         assert!(
-            max.as_f64().is_some_and(|m| m.is_finite() && m > 1e100),
+            max.as_f64().is_some_and(|m| m.is_finite() && m > 1e10),
             "{set}: {max}"
         );
     }
@@ -293,7 +293,96 @@ fn a_mesh_scale_out_of_range_names_the_field_and_the_file() {
         "--no-plots",
         "robots/tiago-like/self_collision.toml",
         "--set",
-        "obstacles.1.scale=[1e155,1e155,1e155]",
+        "obstacles.1.scale=[1e7,1e7,1e7]",
     ]);
-    assert_mentions(&stderr, &["obstacles[1].scale", "crate.stl", "1e155"]);
+    assert_mentions(&stderr, &["obstacles[1].scale", "crate.stl", "10000000"]);
+}
+
+#[test]
+fn collision_geometry_beyond_reach_is_refused_before_a_query_panics() {
+    for set in ["obstacles.0.radius=2e6", "obstacles.0.position=[5e11, 0]"] {
+        let stderr = fails(&[
+            "run",
+            "--no-plots",
+            "robots/akasha/experiment2.toml",
+            "--set",
+            set,
+        ]);
+        assert_mentions(
+            &stderr,
+            &[
+                "obstacle `first` reaches",
+                "1000000 m collision geometry may reach",
+            ],
+        );
+    }
+}
+
+#[test]
+fn numbers_dates_and_tables_are_checked_before_the_fields_read_them() {
+    for (set, needles) in [
+        (
+            "objectives.0.weight=1e308",
+            &["objectives[0].weight", "is 1e308", "within +-1000000000000"][..],
+        ),
+        ("faults.q_noise=1e300", &["faults.q_noise", "is 1e300"][..]),
+        (
+            "initial.q=[1979-05-27,0,0,0,0,0]",
+            &["initial.q[0]", "is the date 1979-05-27"][..],
+        ),
+        (
+            "task=[\"position\",[0.9]]",
+            &["field `task`", "is an array; expected a table"][..],
+        ),
+        (
+            "faults.slip=[0.1,0.2]",
+            &["faults.slip", "a number, or a table { u = .., w = .. }"][..],
+        ),
+        (
+            "objectives.0.kind=\"postur\"",
+            &["unknown name `postur`", "did you mean `posture`?"][..],
+        ),
+    ] {
+        assert_mentions(&fails(&["run", "--no-plots", "--set", set]), needles);
+    }
+    let stderr = fails(&[
+        "run",
+        "--no-plots",
+        "robots/akasha/experiment3.toml",
+        "--set",
+        "tasks.1.priorty=2",
+    ]);
+    assert_mentions(
+        &stderr,
+        &["`priority`", "`toward`", "did you mean `priority`?"],
+    );
+    // Counts and seeds may be large.
+    let (ok, _, stderr) = run(&[
+        "run",
+        "--no-plots",
+        "--set",
+        "duration=1",
+        "--set",
+        "faults.seed=9000000000000000000",
+        "--out",
+        tempfile::tempdir()
+            .unwrap()
+            .path()
+            .join("o")
+            .to_str()
+            .unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+}
+
+#[test]
+fn deep_keys_and_control_characters_are_refused_or_escaped() {
+    let key = format!("zz{}=1", ".b".repeat(10_000));
+    assert_mentions(
+        &fails(&["run", "--no-plots", "--set", &key]),
+        &["a scenario field is at most 16 deep"],
+    );
+    let stderr = fails(&["run", "--no-plots", "--set", "plant=\"a\u{1b}[2Jb\""]);
+    assert!(!stderr.contains('\u{1b}'), "{stderr:?}");
+    assert_mentions(&stderr, &["a\\u{1b}[2Jb"]);
 }

@@ -199,7 +199,7 @@ fn non_positive_period() {
         );
         assert_mentions(
             &case.run_fails(),
-            &["experiment1.toml", "field `period`", "positive"],
+            &["experiment1.toml", "field `period`", "must lie from"],
         );
     }
     let case = Case::new();
@@ -419,7 +419,7 @@ fn task_stack_entries_name_their_field() {
     let cases: [(&str, &[&str]); 8] = [
         (
             "[[tasks]]\nname = \"a\"\nkind = \"gaze\"\ngains = [0.9]\n",
-            &["tasks[0]", "unknown variant `gaze`", "relative_pose"],
+            &["tasks[0]", "unknown name `gaze`", "relative_pose"],
         ),
         (
             "[[tasks]]\nname = \"a\"\nkind = \"position\"\nframe = \"hand\"\ngains = [0.9]\n[tasks.trajectory]\nx = 0\ny = 0\nz = 0\n",

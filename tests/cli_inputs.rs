@@ -9,10 +9,17 @@ use std::fs;
 #[test]
 fn step_counts_are_checked_before_anything_is_allocated() {
     let case = Case::new();
-    for set in ["duration=1e9", "period=1e-9", "period=1e-300"] {
+    for set in ["duration=1e9", "period=1e-5"] {
         assert_mentions(
             &case.fails(&["run", "experiment1.toml", "--set", set]),
             &["field `duration`", "control steps", "max_steps"],
+        );
+    }
+    // Periods outside a control rate of 1 MHz to one step an hour are refused as periods.
+    for set in ["period=1e-9", "period=1e-300", "period=1e5", "period=3601"] {
+        assert_mentions(
+            &case.fails(&["run", "experiment1.toml", "--set", set]),
+            &["field `period`", "from 0.000001 s to 3600 s"],
         );
     }
     // The limit is the scenario's to set, lower as well as higher.

@@ -109,7 +109,9 @@ fn urdf_trees_that_are_wrong_are_refused() {
 }
 
 #[test]
-fn a_non_finite_preferred_velocity_names_the_objective() {
+fn a_preferred_velocity_that_would_overflow_is_refused_at_its_field() {
+    // A posture target of 1e308 once overflowed v0 in the first step; every scenario number is
+    // now bounded when the file is read, at the field.
     let case = Case::new();
     case.edit("experiment1.toml", "weight = 1.0", "weight = 10.0");
     case.edit("experiment1.toml", "q2 = 1.22", "q2 = 1e308");
@@ -117,9 +119,8 @@ fn a_non_finite_preferred_velocity_names_the_objective() {
         &case.run_fails(),
         &[
             "experiment1.toml",
-            "objective `posture`",
-            "v0 of input `q2`",
-            "inf",
+            "field `objectives[0].targets.q2`",
+            "is 1e308",
         ],
     );
 }

@@ -16,7 +16,7 @@ pub fn print(robot: &Robot) {
     for warning in robot.warnings() {
         let text = warning.to_string();
         if printed.insert(text.clone()) {
-            eprintln!("warning: {text}");
+            eprintln!("warning: {}", nullspace_fmt::cap_lines(&text));
         }
     }
 }

@@ -129,7 +129,7 @@ impl TrackingController {
         period: f64,
         solver: Box<dyn RedundancySolver>,
     ) -> Result<Self, ControlError> {
-        if !(period > 0.0 && period.is_finite()) {
+        if !crate::valid_period(period) {
             return Err(ControlError::InvalidPeriod(period));
         }
         let nv = model.nv();

@@ -17,8 +17,11 @@ pub enum ControlError {
     /// An objective failed.
     #[error(transparent)]
     Objective(#[from] ObjectiveError),
-    /// The control period is not a positive finite number.
-    #[error("period T0 is {}; it must be a positive, finite number of seconds", nullspace_fmt::Number(*.0))]
+    /// The control period is outside `[MIN_PERIOD, MAX_PERIOD]` (or not a number).
+    #[error(
+        "period T0 is {} s; it must lie from {} s to {} s (a control rate from 1 MHz to one step an hour)",
+        nullspace_fmt::Number(*.0), nullspace_fmt::Number(crate::MIN_PERIOD), nullspace_fmt::Number(crate::MAX_PERIOD)
+    )]
     InvalidPeriod(f64),
     /// The task has more rows than the robot has inputs: it cannot be tracked.
     #[error(
@@ -38,7 +41,7 @@ pub enum ControlError {
     },
     /// An input weight is not finite or so small that `1/w` overflows.
     #[error(
-        "input weight of `{input}` is {}; it must be finite and at least 2.2e-308 (f64::MIN_POSITIVE), so that 1/w is finite",
+        "input weight of `{input}` is {}; it must be finite and at least 2.2e-308 (the smallest normal number), so that 1/w is finite",
         nullspace_fmt::Number(*.value)
     )]
     InvalidWeight {

@@ -99,6 +99,9 @@ fn usable_weight(w: f64) -> bool {
     w.is_finite() && w >= MIN_WEIGHT
 }
 
+/// The most tasks a stack may have.
+pub const MAX_TASKS: usize = 64;
+
 /// The longest task name.
 pub const MAX_TASK_NAME: usize = 64;
 
@@ -132,6 +135,18 @@ impl TaskStack {
     pub(crate) fn new(entries: Vec<StackEntry>, nv: usize) -> Result<Self, ControlError> {
         if entries.is_empty() {
             return Err(ControlError::EmptyStack);
+        }
+        if entries.len() > MAX_TASKS {
+            let last = entries.len() - 1;
+            return Err(ControlError::InvalidTask {
+                index: last,
+                task: entries[last].task.name().into(),
+                message: format!(
+                    "the stack has {} tasks; at most {MAX_TASKS} are supported (each costs every \
+                     step: group rows into fewer tasks)",
+                    entries.len()
+                ),
+            });
         }
         for (index, entry) in entries.iter().enumerate() {
             let name = entry.task.name();
@@ -318,7 +333,7 @@ impl TaskStack {
                 .find(|&k| !(problem.task_velocity[k].is_finite() && self.errors[k].is_finite()))
             {
                 return Err(ObjectiveError::NonFinite {
-                    objective: task.task.name().into(),
+                    objective: format!("task `{}`", task.task.name()),
                     field: format!("task row `{}`", task.task.axis(k - offset)),
                     value: problem.task_velocity[k],
                 }

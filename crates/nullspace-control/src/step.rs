@@ -88,7 +88,7 @@ impl TrackingController {
                 .find(|&i| !(entry.weight * self.objective_velocity[i]).is_finite())
             {
                 return Err(ObjectiveError::NonFinite {
-                    objective: entry.objective.name().to_string(),
+                    objective: format!("objective `{}`", entry.objective.name()),
                     field: format!(
                         "preferred velocity v0 of input `{}`",
                         model.input_names()[i]

@@ -28,7 +28,7 @@ use std::fmt;
 
 mod messages;
 
-pub use messages::{EXCERPT, MAX_LINE, cap_lines, parse_error_at, plain_message};
+pub use messages::{EXCERPT, MAX_LINE, cap_lines, closest, parse_error_at, plain_message};
 
 /// Magnitudes written positionally: `[1e-7, 1e16)`, and zero.
 fn positional(x: f64) -> bool {

@@ -330,13 +330,13 @@ pub enum MeshProblem {
         /// `no vertices` or `a non-finite vertex`.
         what: &'static str,
     },
-    /// A scaled vertex lies farther than [`MAX_MESH_COORDINATE`](crate::MAX_MESH_COORDINATE)
+    /// A scaled vertex lies farther than [`MAX_GEOMETRY_EXTENT`](crate::MAX_GEOMETRY_EXTENT)
     /// from the mesh's frame.
     #[error(
         "{}: at scale [{}], a vertex lies {} m from the mesh's frame, beyond the {} m a collision \
          shape may reach; check the scale (a mesh in millimetres takes 0.001)",
         path.display(), scale.map(nullspace_fmt::Number).map(|n| n.to_string()).join(" "),
-        nullspace_fmt::Number(*coordinate), nullspace_fmt::Number(crate::MAX_MESH_COORDINATE)
+        nullspace_fmt::Number(*coordinate), nullspace_fmt::Number(crate::MAX_GEOMETRY_EXTENT)
     )]
     OutOfRange {
         /// The file.

@@ -7,9 +7,11 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
-/// The farthest a scaled mesh vertex may lie from its frame (m): beyond it a scale is a
-/// mistake (or overflowed), and the hull's arithmetic, which squares coordinates, would be too.
-pub const MAX_MESH_COORDINATE: f64 = 1e6;
+/// The farthest any collision geometry may reach (m): a scaled mesh vertex from its frame, a
+/// primitive, obstacle or footprint from the world or link origin (its offset plus its size).
+/// Beyond it a value is a mistake (or overflowed), and the distance queries, which square
+/// coordinates, lose their precision or panic (parry's EPA past about 1e154).
+pub const MAX_GEOMETRY_EXTENT: f64 = 1e6;
 
 /// A collision primitive in URDF's conventions: cylinders and capsules along the local z axis,
 /// centred on the origin; boxes given by full side lengths; meshes as the scaled vertices of

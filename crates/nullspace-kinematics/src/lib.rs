@@ -49,7 +49,7 @@ pub use files::{
     FileError, MAX_MESH_BYTES, MAX_TEXT_BYTES, MAX_URDF_BYTES, check_regular_file, read_bytes,
     read_text,
 };
-pub use geometry::{CollisionShape, MAX_MESH_COORDINATE, MeshPoints, Primitive, ShapeSource};
+pub use geometry::{CollisionShape, MAX_GEOMETRY_EXTENT, MeshPoints, Primitive, ShapeSource};
 #[cfg(feature = "urdf")]
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
@@ -78,6 +78,8 @@ pub fn load_robot(
         .extension()
         .is_some_and(|ext| ext.eq_ignore_ascii_case("urdf") || ext.eq_ignore_ascii_case("xml"));
     if is_urdf {
+        // A missing file says so before a missing tip link does.
+        check_regular_file(path)?;
         let tip = tip_link.ok_or_else(|| KinematicsError::MissingTipLink {
             path: path.to_path_buf(),
         })?;

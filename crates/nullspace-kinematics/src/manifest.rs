@@ -217,7 +217,7 @@ impl RobotManifest {
     pub fn read(path: impl AsRef<Path>) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
         let text = crate::read_text(path, crate::MAX_TEXT_BYTES, "a robot manifest")?;
-        let mut manifest: RobotManifest =
+        let table: toml::Table =
             toml::from_str(&text).map_err(|err| KinematicsError::Manifest {
                 path: path.to_path_buf(),
                 message: nullspace_fmt::parse_error_at(
@@ -225,6 +225,19 @@ impl RobotManifest {
                     err.span().map(|s| s.start),
                     err.message(),
                 ),
+            })?;
+        // Read from the parsed value, as scenarios are: fixed-size arrays keep their length
+        // (the document reader drops extra elements) and errors name the field.
+        let mut manifest: RobotManifest =
+            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|err| {
+                let field = err.path().to_string();
+                let message = err.inner().to_string();
+                let message =
+                    nullspace_fmt::plain_message(message.lines().next().unwrap_or_default());
+                KinematicsError::Manifest {
+                    path: path.to_path_buf(),
+                    message: format!("field `{field}`: {message}"),
+                }
             })?;
         if manifest.urdf.is_relative() {
             let folder = path.parent().unwrap_or_else(|| Path::new("."));

@@ -64,22 +64,28 @@ impl DifferentialDrive {
         track_width: f64,
         max_speed: Option<f64>,
     ) -> Result<Self, KinematicsError> {
-        let check = |field: &str, value: f64| {
-            if value > 0.0 && value.is_finite() {
+        // Within a physical range, so that the wheel speeds (divided by the radius, multiplied
+        // by the track) stay representable.
+        let check = |field: &str, value: f64, range: std::ops::RangeInclusive<f64>, expected| {
+            if range.contains(&value) {
                 Ok(value)
             } else {
                 Err(KinematicsError::InvalidValue {
                     context: context.into(),
                     field: format!("base.wheels.{field}"),
                     value,
-                    expected: "a positive, finite value",
+                    expected,
                 })
             }
         };
+        let length = 1e-6..=crate::MAX_GEOMETRY_EXTENT;
+        let length_expected = "a length from 1e-6 m to 1e6 m";
         Ok(DifferentialDrive {
-            radius: check("radius", radius)?,
-            track_width: check("track_width", track_width)?,
-            max_speed: max_speed.map(|s| check("max_speed", s)).transpose()?,
+            radius: check("radius", radius, length.clone(), length_expected)?,
+            track_width: check("track_width", track_width, length, length_expected)?,
+            max_speed: max_speed
+                .map(|s| check("max_speed", s, 1e-9..=1e9, "a speed from 1e-9 to 1e9 rad/s"))
+                .transpose()?,
         })
     }
 

@@ -17,16 +17,25 @@ pub enum NumberOr<T> {
     Other(T),
 }
 
-/// Reads a number or a `T` from an array or table; `expecting` says both forms in the
-/// message for anything else ("a number, or an array of numbers (one per row)").
+/// The form a [`NumberOr`] takes besides a number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    /// An array (`[1, 2, 3]`).
+    Array,
+    /// A table (`{ u = 0.1 }`).
+    Table,
+}
+
+/// Reads a number or a `T` in `form`; `expecting` says both forms in the message for anything
+/// else ("a number, or an array of numbers (one per row)").
 ///
 /// ```
-/// use nullspace_objectives::de::{NumberOr, number_or};
+/// use nullspace_objectives::de::{Form, NumberOr, number_or};
 /// #[derive(Debug)]
 /// struct Weight(NumberOr<Vec<f64>>);
 /// impl<'de> serde::Deserialize<'de> for Weight {
 ///     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-///         number_or(d, "a number, or an array of numbers").map(Weight)
+///         number_or(d, Form::Array, "a number, or an array of numbers").map(Weight)
 ///     }
 /// }
 /// #[derive(serde::Deserialize, Debug)]
@@ -38,6 +47,7 @@ pub enum NumberOr<T> {
 /// ```
 pub fn number_or<'de, D, T>(
     deserializer: D,
+    form: Form,
     expecting: &'static str,
 ) -> Result<NumberOr<T>, D::Error>
 where
@@ -45,12 +55,14 @@ where
     T: Deserialize<'de>,
 {
     deserializer.deserialize_any(NumberOrVisitor {
+        form,
         expecting,
         other: PhantomData,
     })
 }
 
 struct NumberOrVisitor<T> {
+    form: Form,
     expecting: &'static str,
     other: PhantomData<T>,
 }
@@ -75,10 +87,16 @@ impl<'de, T: Deserialize<'de>> Visitor<'de> for NumberOrVisitor<T> {
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+        if self.form != Form::Array {
+            return Err(de::Error::invalid_type(de::Unexpected::Seq, &self));
+        }
         T::deserialize(SeqAccessDeserializer::new(seq)).map(NumberOr::Other)
     }
 
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+        if self.form != Form::Table {
+            return Err(de::Error::invalid_type(de::Unexpected::Map, &self));
+        }
         T::deserialize(MapAccessDeserializer::new(map)).map(NumberOr::Other)
     }
 }

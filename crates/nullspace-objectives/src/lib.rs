@@ -77,9 +77,9 @@ pub enum ObjectiveError {
         known: String,
     },
     /// A gain or target is NaN or infinite.
-    #[error("objective `{objective}`: {field} is {}; it must be finite", nullspace_fmt::Number(*.value))]
+    #[error("{objective}: {field} is {}; it must be finite", nullspace_fmt::Number(*.value))]
     NonFinite {
-        /// The objective.
+        /// What computed it: ``objective `posture` `` or ``task `tool` ``.
         objective: String,
         /// The field at fault.
         field: String,
@@ -111,6 +111,20 @@ pub enum ObjectiveError {
         obstacle: String,
         /// The mesh file.
         path: std::path::PathBuf,
+    },
+    /// A collision shape reaches farther than
+    /// [`MAX_GEOMETRY_EXTENT`](nullspace_kinematics::MAX_GEOMETRY_EXTENT).
+    #[error(
+        "{what} reaches {} from its frame's origin (its offset plus its size), beyond the {} m \
+         collision geometry may reach; check its size and position",
+        if extent.is_finite() { format!("{} m", nullspace_fmt::Number(*.extent)) } else { "farther than any number".into() },
+        nullspace_fmt::Number(nullspace_kinematics::MAX_GEOMETRY_EXTENT)
+    )]
+    GeometryOutOfRange {
+        /// `link `turret`` or `obstacle `first``.
+        what: String,
+        /// How far it reaches.
+        extent: f64,
     },
     /// An objective needs something the robot does not have (a mobile base, a footprint).
     #[error("objective `{objective}`: {message}")]

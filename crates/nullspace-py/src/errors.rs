@@ -40,26 +40,30 @@ create_exception!(
 
 /// A robot's loading or kinematics error.
 pub fn robot_error(e: nullspace_kinematics::KinematicsError) -> PyErr {
-    RobotError::new_err(e.to_string())
+    RobotError::new_err(nullspace_fmt::cap_lines(&e.to_string()))
 }
 
 /// A scenario's error; the robot's own errors stay robot errors.
 pub fn scenario_error(e: nullspace_scenario::ScenarioError) -> PyErr {
     match e {
-        nullspace_scenario::ScenarioError::Robot(robot) => RobotError::new_err(robot.to_string()),
-        other => ScenarioError::new_err(other.to_string()),
+        nullspace_scenario::ScenarioError::Robot(robot) => {
+            RobotError::new_err(nullspace_fmt::cap_lines(&robot.to_string()))
+        }
+        other => ScenarioError::new_err(nullspace_fmt::cap_lines(&other.to_string())),
     }
 }
 
 /// A controller's configuration error (built through the scenario code, labelled `Controller`).
 pub fn config_error(e: nullspace_scenario::ScenarioError) -> PyErr {
     match e {
-        nullspace_scenario::ScenarioError::Robot(robot) => RobotError::new_err(robot.to_string()),
-        other => ConfigError::new_err(other.to_string()),
+        nullspace_scenario::ScenarioError::Robot(robot) => {
+            RobotError::new_err(nullspace_fmt::cap_lines(&robot.to_string()))
+        }
+        other => ConfigError::new_err(nullspace_fmt::cap_lines(&other.to_string())),
     }
 }
 
 /// A control step's error.
 pub fn control_error(e: nullspace_control::ControlError) -> PyErr {
-    ControlError::new_err(e.to_string())
+    ControlError::new_err(nullspace_fmt::cap_lines(&e.to_string()))
 }

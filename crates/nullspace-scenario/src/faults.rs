@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use nullspace_kinematics::KinematicModel;
-use nullspace_objectives::de::{NumberOr, number_or};
+use nullspace_objectives::de::{Form, NumberOr, number_or};
 use nullspace_sim::Faults;
 use nullspace_sim::SimError;
 use serde::Deserialize;
@@ -72,6 +72,7 @@ impl<'de> Deserialize<'de> for PerName {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let form = number_or(
             deserializer,
+            Form::Table,
             "a number, or a table of numbers by coordinate name",
         )?;
         Ok(match form {
@@ -92,7 +93,11 @@ pub enum PerAxis {
 
 impl<'de> Deserialize<'de> for PerAxis {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let form = number_or(deserializer, "a number, or an array [x, y, z] of numbers")?;
+        let form = number_or(
+            deserializer,
+            Form::Array,
+            "a number, or an array [x, y, z] of numbers",
+        )?;
         Ok(match form {
             NumberOr::Number(x) => PerAxis::All(x),
             NumberOr::Other(axes) => PerAxis::Axes(axes),
@@ -126,7 +131,11 @@ struct SlipInputs {
 
 impl<'de> Deserialize<'de> for Slip {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let form = number_or(deserializer, "a number, or a table { u = .., w = .. }")?;
+        let form = number_or(
+            deserializer,
+            Form::Table,
+            "a number, or a table { u = .., w = .. }",
+        )?;
         Ok(match form {
             NumberOr::Number(x) => Slip::Both(x),
             NumberOr::Other(SlipInputs { u, w }) => Slip::Inputs { u, w },

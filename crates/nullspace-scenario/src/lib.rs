@@ -32,6 +32,7 @@ mod faults;
 mod objectives;
 pub mod overrides;
 mod run;
+mod shape;
 mod spec;
 pub mod sweep;
 mod tasks;
@@ -41,6 +42,7 @@ mod values;
 pub use error::ScenarioError;
 pub use faults::{FaultsSpec, PerAxis, PerName, Slip};
 pub use run::Summary;
+pub use shape::MAX_MAGNITUDE;
 pub use spec::*;
 pub use values::{constant, scalar};
 use values::{initial_state, input_index, positive_finite};
@@ -399,11 +401,27 @@ pub fn spec_from_value(path: &Path, value: toml::Value) -> Result<ScenarioFile, 
             return Err(ScenarioError::field(path, old, format!("moved to {new}")));
         }
     }
+    shape::check(path, &value)?;
     serde_path_to_error::deserialize(value).map_err(|e| {
         let field = e.path().to_string();
         // toml repeats the path on a second line; the first line says it all.
         let message = e.inner().to_string();
-        let message = nullspace_fmt::plain_message(message.lines().next().unwrap_or_default());
+        let mut message = message.lines().next().unwrap_or_default().to_string();
+        // A [[tasks]] entry's own fields are flattened around its kind's: serde lists only the
+        // kind's in an unknown field's message.
+        if is_task_entry(&field)
+            && let Some((head, expected)) = message.split_once(", expected ")
+            && head.starts_with("unknown field")
+        {
+            let kind: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+            let all: Vec<String> = STACK_FIELDS
+                .iter()
+                .chain(&kind)
+                .map(|f| format!("`{f}`"))
+                .collect();
+            message = format!("{head}, expected one of {}", all.join(", "));
+        }
+        let message = nullspace_fmt::plain_message(&message);
         ScenarioError::field(
             path,
             if field == "." {
@@ -414,6 +432,24 @@ pub fn spec_from_value(path: &Path, value: toml::Value) -> Result<ScenarioFile, 
             message,
         )
     })
+}
+
+/// The fields of every `[[tasks]]` entry, besides its kind's own.
+const STACK_FIELDS: [&str; 6] = [
+    "name",
+    "kind",
+    "priority",
+    "weight",
+    "trajectory",
+    "frame_of_reference",
+];
+
+/// Whether `field` is a `[[tasks]]` entry (`tasks[3]`).
+fn is_task_entry(field: &str) -> bool {
+    field
+        .strip_prefix("tasks[")
+        .and_then(|rest| rest.strip_suffix(']'))
+        .is_some_and(|index| index.parse::<usize>().is_ok())
 }
 
 /// Whether `name` can be an output folder's name under `out/`: one plain path component.

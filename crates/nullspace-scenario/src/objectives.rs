@@ -82,12 +82,16 @@ pub(super) fn read_obstacles(
     let read = |index: usize, file: &Path, scale: [f64; 3]| {
         let mesh_path = folder.join(file);
         let field = |key: &str| format!("obstacles[{index}].{key}");
-        if !mesh_path.is_file() {
-            return Err(ScenarioError::field(
-                path,
-                field("file"),
-                format!("no such mesh file {}", mesh_path.display()),
-            ));
+        match nullspace_kinematics::check_regular_file(&mesh_path) {
+            Err(nullspace_kinematics::FileError::NotFound { .. }) => {
+                return Err(ScenarioError::field(
+                    path,
+                    field("file"),
+                    format!("no such mesh file {}", mesh_path.display()),
+                ));
+            }
+            Err(other) => return Err(ScenarioError::field(path, field("file"), other)),
+            Ok(()) => {}
         }
         let mesh = MeshPoints::read(&mesh_path, scale).map_err(|problem| {
             // Every problem but the scale's names the mesh file already.

@@ -4,13 +4,24 @@ use toml::{Table, Value};
 
 use crate::ScenarioError;
 
+/// The most characters of an assignment its errors quote.
+const SHOWN: usize = 120;
+
+/// The most parts a `--set` key may have (the deepest scenario field has six).
+pub const MAX_KEY_DEPTH: usize = 16;
+
 /// Applies `key.path=value` to `table`. The value is read as TOML (`0.05`, `[0.8,0.8,0.8]`,
 /// `"exact"`, `{ q2 = 1.0 }`), or taken as a bare string when it is not valid TOML (`exact`).
 /// Array elements are addressed by index (`objectives.0.weight`). New keys may be created in
 /// existing tables; whether they are valid is decided when the scenario is read.
 pub fn apply(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
+    // The assignment is echoed in every message: at most its first characters.
+    let shown: String = match assignment.char_indices().nth(SHOWN) {
+        Some((end, _)) => format!("{}...", &assignment[..end]),
+        None => assignment.to_string(),
+    };
     let fail = |message: String| ScenarioError::Override {
-        assignment: assignment.to_string(),
+        assignment: shown.clone(),
         message,
     };
     let (key, raw) = assignment
@@ -19,6 +30,12 @@ pub fn apply(table: &mut Table, assignment: &str) -> Result<(), ScenarioError> {
     let key = key.trim();
     if key.is_empty() || key.split('.').any(str::is_empty) {
         return Err(fail(format!("`{key}` is not a dotted field path")));
+    }
+    if key.split('.').count() > MAX_KEY_DEPTH {
+        return Err(fail(format!(
+            "the key has {} parts; a scenario field is at most {MAX_KEY_DEPTH} deep",
+            key.split('.').count()
+        )));
     }
     let value = parse_value(raw.trim());
     let segments: Vec<&str> = key.split('.').collect();

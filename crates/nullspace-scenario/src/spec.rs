@@ -7,7 +7,7 @@ use nullspace_sim::Actuator;
 use nullspace_solvers::{Damping, QpSettings};
 use serde::Deserialize;
 
-use nullspace_objectives::de::{NumberOr, number_or};
+use nullspace_objectives::de::{Form, NumberOr, number_or};
 pub use nullspace_objectives::{LimitSpecs, ObjectiveSpec, ObstacleConfig, Scalar};
 
 /// The scenario file as written.
@@ -142,6 +142,7 @@ impl<'de> Deserialize<'de> for TaskWeight {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let form = number_or(
             deserializer,
+            Form::Array,
             "a number, or an array of numbers (one per row)",
         )?;
         Ok(match form {

@@ -75,7 +75,7 @@ pub fn step_count(duration: f64, period: f64, max_steps: usize) -> Result<usize,
     if !(duration >= 0.0 && duration.is_finite()) {
         return Err(SimError::InvalidDuration(duration));
     }
-    if !(period > 0.0 && period.is_finite()) {
+    if !nullspace_control::valid_period(period) {
         return Err(ControlError::InvalidPeriod(period).into());
     }
     let steps = (duration / period).round();

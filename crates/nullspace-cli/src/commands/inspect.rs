@@ -86,14 +86,14 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
     let _ = writeln!(
         out,
         "tool position  [{}, {}, {}] m",
-        nullspace_fmt::Fixed(p[0].as_f64().unwrap_or(0.0), 6),
-        nullspace_fmt::Fixed(p[1].as_f64().unwrap_or(0.0), 6),
-        nullspace_fmt::Fixed(p[2].as_f64().unwrap_or(0.0), 6)
+        nullspace_fmt::Fixed(p[0].as_f64().unwrap_or(f64::NAN), 6),
+        nullspace_fmt::Fixed(p[1].as_f64().unwrap_or(f64::NAN), 6),
+        nullspace_fmt::Fixed(p[2].as_f64().unwrap_or(f64::NAN), 6)
     );
     let _ = writeln!(
         out,
         "manipulability (position rows) {}",
-        nullspace_fmt::Fixed(value["manipulability"].as_f64().unwrap_or(0.0), 6)
+        nullspace_fmt::Fixed(value["manipulability"].as_f64().unwrap_or(f64::NAN), 6)
     );
     let _ = writeln!(
         out,
@@ -109,7 +109,7 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
                 .map(|x| {
                     format!(
                         "{:>9}",
-                        nullspace_fmt::Fixed(x.as_f64().unwrap_or(0.0), 4).to_string()
+                        nullspace_fmt::Fixed(x.as_f64().unwrap_or(f64::NAN), 4).to_string()
                     )
                 })
                 .collect();

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Point3;
 
 use super::xml_depth::first_too_deep;
-use crate::{MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshPoints, MeshProblem};
+use crate::{MAX_GEOMETRY_EXTENT, MAX_XML_DEPTH, MeshPoints, MeshProblem};
 
 /// The text of an XML file as UTF-8 for the depth guard: UTF-16 (which mesh-loader reads, by
 /// its byte-order mark) decoded, anything else as it is.
@@ -33,6 +33,38 @@ fn utf8_of(bytes: &[u8]) -> std::borrow::Cow<'_, [u8]> {
         .map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER))
         .collect();
     text.into_bytes().into()
+}
+
+/// The first `count`, `stride` or `offset` attribute of a COLLADA text larger than the text
+/// itself: every element it counts takes at least a byte, and mesh-loader allocates for the
+/// count it reads (a `count="2800000000"` asked for 33.6 GB).
+fn oversized_count(text: &[u8]) -> Option<(&'static str, u64)> {
+    for name in ["count", "stride", "offset"] {
+        let pattern = format!("{name}=\"");
+        let mut at = 0;
+        while let Some(found) = find(&text[at..], pattern.as_bytes()) {
+            let start = at + found + pattern.len();
+            // Only whole attribute names: `vcount=` and `count=` differ.
+            let whole = at + found == 0 || !text[at + found - 1].is_ascii_alphanumeric();
+            let digits = text[start..]
+                .iter()
+                .take_while(|c| c.is_ascii_digit())
+                .count();
+            let value = std::str::from_utf8(&text[start..start + digits])
+                .ok()
+                .and_then(|d| d.parse::<u64>().ok())
+                .unwrap_or(u64::MAX);
+            if whole && digits > 0 && value > text.len() as u64 {
+                return Some((name, value));
+            }
+            at = start;
+        }
+    }
+    None
+}
+
+fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+    haystack.windows(needle.len()).position(|w| w == needle)
 }
 
 /// The bytes of an STL file as mesh-loader must see them, told binary from ASCII as coal,
@@ -240,7 +272,15 @@ impl MeshPoints {
                 stl.as_ref()
             }
             "COLLADA" => {
-                if let Some((line, column)) = first_too_deep(&utf8_of(bytes), MAX_XML_DEPTH) {
+                let text = utf8_of(bytes);
+                if let Some((name, value)) = oversized_count(&text) {
+                    return Err(corrupt(format!(
+                        "`{name}=\"{value}\"` counts more elements than the file's {} bytes can \
+                         hold (the reader would allocate for all of them)",
+                        text.len()
+                    )));
+                }
+                if let Some((line, column)) = first_too_deep(&text, MAX_XML_DEPTH) {
                     return Err(corrupt(format!(
                         "line {line}, column {column}: elements nest more than {MAX_XML_DEPTH} \
                          levels deep (the COLLADA reader recurses once per level)"
@@ -279,10 +319,11 @@ impl MeshPoints {
             if !vertex.iter().all(|x| x.is_finite()) {
                 return Err(MeshProblem::NoGeometry {
                     path: path.to_path_buf(),
-                    what: "a non-finite vertex",
+                    what: "a vertex that is not a finite 32-bit number (mesh files hold 32-bit \
+                           floats, at most about 3.4e38)",
                 });
             }
-            if let Some(far) = p.iter().find(|x| x.abs() > MAX_MESH_COORDINATE) {
+            if let Some(far) = p.iter().find(|x| x.abs() > MAX_GEOMETRY_EXTENT) {
                 return Err(MeshProblem::OutOfRange {
                     path: path.to_path_buf(),
                     scale,

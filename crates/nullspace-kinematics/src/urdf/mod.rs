@@ -113,8 +113,13 @@ impl UrdfDocument {
         for value in axis.iter() {
             self.finite(joint, "axis xyz", *value)?;
         }
-        Unit::try_new(axis, 1e-12)
-            .ok_or_else(|| self.invalid(joint, "axis xyz", axis.norm(), "a non-zero axis"))
+        // Scaled first: the norm of an axis of 1e-200 underflows, but its direction is fine.
+        let largest = axis.amax();
+        if largest == 0.0 {
+            return Err(self.invalid(joint, "axis xyz", 0.0, "a non-zero axis"));
+        }
+        Unit::try_new(axis / largest, 1e-12)
+            .ok_or_else(|| self.invalid(joint, "axis xyz", largest, "a non-zero axis"))
     }
 
     fn limits(&self, joint: &urdf_rs::Joint) -> Result<(f64, f64, f64), KinematicsError> {

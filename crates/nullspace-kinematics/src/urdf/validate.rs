@@ -111,41 +111,14 @@ fn quoted(names: &[&str]) -> String {
         .join(", ")
 }
 
-/// The candidate nearest to `name` in edit distance, when it is close enough to be a typo.
-pub(crate) fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
-    let limit = (name.chars().count() / 3).max(2);
-    candidates
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|&(d, _)| d <= limit)
-        .min_by_key(|&(d, _)| d)
-        .map(|(_, c)| c.to_string())
-}
-
-/// Levenshtein distance, two rows; names are short, so the quadratic cost is nothing.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut previous: Vec<usize> = (0..=b.len()).collect();
-    let mut row = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = previous[j] + usize::from(ca != cb);
-            row[j + 1] = substitution.min(previous[j + 1] + 1).min(row[j] + 1);
-        }
-        std::mem::swap(&mut previous, &mut row);
-    }
-    previous[b.len()]
-}
+pub(crate) use nullspace_fmt::closest;
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn edit_distance_and_suggestions() {
-        assert_eq!(edit_distance("turret", "turet"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    fn suggestions() {
         let links = ["base_link", "upper_arm", "forearm"];
         assert_eq!(
             closest("uper_arm", links.into_iter()).as_deref(),

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use nullspace_kinematics::{
-    FileError, MAX_MESH_COORDINATE, MAX_XML_DEPTH, MeshOptions, MeshPoints, MeshProblem,
+    FileError, MAX_GEOMETRY_EXTENT, MAX_XML_DEPTH, MeshOptions, MeshPoints, MeshProblem,
     SrdfDocument, check_regular_file, read_bytes,
 };
 
@@ -101,7 +101,7 @@ fn a_scale_that_places_vertices_out_of_range_is_named() {
         text.contains("box.stl") && text.contains("scale [1e155 1e155 1e155]"),
         "{text}"
     );
-    assert!(text.contains(&format!("{MAX_MESH_COORDINATE} m")), "{text}");
+    assert!(text.contains(&format!("{MAX_GEOMETRY_EXTENT} m")), "{text}");
     // Millimetres and metres at ordinary scales pass.
     assert!(MeshPoints::parse(&stl, "box.stl".as_ref(), [1e-3; 3]).is_ok());
 }
@@ -168,4 +168,22 @@ fn what_is_not_a_regular_file_says_what_it_is() {
         err.contains("is 5 MiB, more than the 4 MiB a mesh may have"),
         "{err}"
     );
+}
+
+#[test]
+fn a_collada_count_larger_than_its_file_is_refused_before_the_reader_allocates() {
+    let text = dae(&cuboid([0.1, 0.2, 0.3]), 1.0);
+    for (from, to) in [
+        ("count=\"36\"", "count=\"2800000000\""),
+        ("stride=\"3\"", "stride=\"4000000000\""),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let lying = text.replacen(from, to, 1);
+        let err = MeshPoints::parse(lying.as_bytes(), "lie.dae".as_ref(), [1.0; 3]).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("counts more elements than the file's"),
+            "{err}"
+        );
+    }
 }

@@ -124,6 +124,10 @@ impl CollisionModel {
                         (shape.origin, SharedShape::capsule_z(length / 2.0, *radius))
                     }
                 };
+                within_reach(&parry, &local, || {
+                    let name = robot.link_names().get(shape.link).cloned();
+                    format!("link `{}`", name.unwrap_or_else(|| shape.link.to_string()))
+                })?;
                 Ok(Body::new(
                     shape.link,
                     robot.link_on_platform(shape.link),
@@ -157,6 +161,7 @@ impl CollisionModel {
                     (shape, Some(info))
                 }
             };
+            within_reach(&shape, &o.pose, || format!("obstacle `{}`", o.name))?;
             obstacle_shapes.push(shape);
             obstacle_hulls.push(hull);
         }
@@ -384,5 +389,25 @@ impl CollisionModel {
         for i in 0..jacobian.ncols() {
             out(i, jacobian.fixed_view::<3, 1>(0, i).dot(&proximity.normal));
         }
+    }
+}
+
+/// Refuses a shape at `pose` that reaches beyond
+/// [`MAX_GEOMETRY_EXTENT`](nullspace_kinematics::MAX_GEOMETRY_EXTENT) from the origin.
+fn within_reach(
+    shape: &SharedShape,
+    pose: &nalgebra::Isometry3<f64>,
+    what: impl FnOnce() -> String,
+) -> Result<(), ObjectiveError> {
+    let sphere = shape.compute_local_bounding_sphere();
+    let centre = Vector3::new(sphere.center.x, sphere.center.y, sphere.center.z);
+    let extent = (pose.translation.vector + pose.rotation * centre).norm() + sphere.radius;
+    if extent.is_finite() && extent <= nullspace_kinematics::MAX_GEOMETRY_EXTENT {
+        Ok(())
+    } else {
+        Err(ObjectiveError::GeometryOutOfRange {
+            what: what(),
+            extent,
+        })
     }
 }

@@ -41,7 +41,7 @@ impl ManipulabilityGradient {
     pub fn new(gain: f64) -> Result<Self, ObjectiveError> {
         if !gain.is_finite() {
             return Err(ObjectiveError::NonFinite {
-                objective: "manipulability".into(),
+                objective: "objective `manipulability`".into(),
                 field: "gain".into(),
                 value: gain,
             });

@@ -44,7 +44,7 @@ impl PlatformAvoidance {
         for (field, value) in [("linear_gain", linear_gain), ("angular_gain", angular_gain)] {
             if !value.is_finite() {
                 return Err(ObjectiveError::NonFinite {
-                    objective: "platform-avoidance".into(),
+                    objective: "objective `platform-avoidance`".into(),
                     field: field.into(),
                     value,
                 });

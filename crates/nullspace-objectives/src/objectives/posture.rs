@@ -54,7 +54,7 @@ impl Posture {
         for &(coordinate, target, gain) in targets {
             let index = names.iter().position(|n| n == coordinate).ok_or_else(|| {
                 ObjectiveError::UnknownCoordinate {
-                    objective: "posture".into(),
+                    objective: "objective `posture`".into(),
                     robot: model.name().into(),
                     coordinate: coordinate.into(),
                     known: names.join(", "),

@@ -76,7 +76,7 @@ impl BodyRepulsion {
         distances.validate("body-repulsion")?;
         if !gain.is_finite() {
             return Err(ObjectiveError::NonFinite {
-                objective: "body-repulsion".into(),
+                objective: "objective `body-repulsion`".into(),
                 field: "gain".into(),
                 value: gain,
             });

@@ -26,7 +26,7 @@ impl SelfRepulsion {
         distances.validate("self-repulsion")?;
         if !gain.is_finite() {
             return Err(ObjectiveError::NonFinite {
-                objective: "self-repulsion".into(),
+                objective: "objective `self-repulsion`".into(),
                 field: "gain".into(),
                 value: gain,
             });
