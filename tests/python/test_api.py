@@ -234,6 +234,20 @@ def test_a_stack_with_priorities_and_the_qp() -> None:
     assert [t.priority for t in report.tasks] == [1, 2]
 
 
+def test_a_heading_toward_a_link_takes_none_as_the_scenario_gives_it() -> None:
+    """Experiment 3's heading faces the tool: `Scenario.targets(t)` gives None for it, and
+    `Controller.step` takes that None (it follows no target of the step)."""
+    scenario = nullspace.Scenario.load(
+        ROOT / "robots/akasha/experiment3.toml", ["duration=1", 'solver="qp"']
+    )
+    controller = scenario.controller()
+    targets = scenario.targets(0.0)
+    assert targets[1] is None
+    _, report = controller.step(scenario.q0, targets)
+    assert report.status in ("solved", "damped")
+    assert [t.level_status for t in report.tasks] == ["optimal", "optimal", "optimal"][: len(report.tasks)]
+
+
 def test_a_measured_tool_pose_replaces_forward_kinematics() -> None:
     robot = nullspace.Robot.load(ROOT / "robots/akasha/robot.toml")
     # Without `frame` the task is on the tool, the frame a measured pose stands for.

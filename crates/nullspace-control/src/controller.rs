@@ -400,6 +400,11 @@ impl TrackingController {
         &self.data
     }
 
+    /// The solver's report of the last step (of the fallback when the step fell back).
+    pub fn last_report(&self) -> &SolveReport {
+        &self.report
+    }
+
     /// The velocity problem of the last step (with its bounds).
     pub fn problem(&self) -> &VelocityProblem {
         &self.problem

@@ -3,7 +3,9 @@
 use nalgebra::DVector;
 use nullspace_objectives::tasks::{Task, TaskRows, TaskTarget};
 use nullspace_objectives::{ObjectiveError, StepContext};
-use nullspace_solvers::{LEVEL_TOLERANCE, MAX_LEVELS, MIN_WEIGHT, SolveReport, VelocityProblem};
+use nullspace_solvers::{
+    LEVEL_TOLERANCE, LevelStatus, MAX_LEVELS, MIN_WEIGHT, SolveReport, VelocityProblem,
+};
 
 use crate::ControlError;
 
@@ -64,6 +66,8 @@ pub struct TaskStatus {
     pub projected_min_singular_value: f64,
     /// Norm of its level's QP slack (0 for the closed form).
     pub slack_norm: f64,
+    /// Whether its level is at its optimum (the solver's [`LevelStatus`]).
+    pub level_status: LevelStatus,
 }
 
 pub(crate) struct StackedTask {
@@ -277,6 +281,7 @@ impl TaskStack {
                 met: true,
                 projected_min_singular_value: f64::NAN,
                 slack_norm: 0.0,
+                level_status: LevelStatus::Optimal,
             })
             .collect();
         Ok(TaskStack {
@@ -382,6 +387,7 @@ impl TaskStack {
                 projected_min_singular_value: level
                     .map_or(f64::NAN, |l| l.projected_min_singular_value),
                 slack_norm: level.map_or(0.0, |l| l.slack_norm),
+                level_status: level.map_or(LevelStatus::Optimal, |l| l.status),
             };
         }
     }

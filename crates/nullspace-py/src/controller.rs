@@ -47,11 +47,12 @@ fn tasks_on_tool(tasks: &Bound<'_, PyAny>) -> Option<bool> {
     Some(any)
 }
 
-/// Whether task `i` takes its targets from its config (a posture), so that `None` is its target.
+/// Whether task `i` takes its targets from its config (a posture, a heading toward a link), so
+/// that `None` is its target (as `Scenario.targets(t)` gives it).
 fn takes_no_target(controller: &TrackingController, i: usize) -> bool {
     controller
         .stacked_task(i)
-        .is_some_and(|(task, _)| task.kind() == "posture")
+        .is_some_and(|(task, _)| !task.follows_target())
 }
 
 /// What errors of a controller's configuration are labelled with (in place of a file name).
@@ -125,7 +126,7 @@ impl PyController {
                     if !takes_no_target(&self.controller, i) {
                         return Err(PyValueError::new_err(format!(
                             "targets: task `{}` follows a target; None is for a task whose \
-                             targets are in its config (posture)",
+                             targets are in its config (a posture, a heading toward a link)",
                             names[i]
                         )));
                     }

@@ -24,6 +24,10 @@ pub struct PyTaskReport {
     /// Whether the residual is within the solvers' tolerance.
     #[pyo3(get)]
     satisfied: bool,
+    /// Whether its priority level is at its optimum: `"optimal"` (certified, or the closed
+    /// form) or `"unsolved"` (no certified optimum: the levels above it stand).
+    #[pyo3(get)]
+    level_status: &'static str,
 }
 
 #[pymethods]
@@ -36,12 +40,14 @@ impl PyTaskReport {
 
     fn __repr__(&self) -> String {
         format!(
-            "TaskReport(name={:?}, priority={}, error_norm={:.3e}, residual={:.3e}, satisfied={})",
+            "TaskReport(name={:?}, priority={}, error_norm={:.3e}, residual={:.3e}, satisfied={}, \
+             level_status={:?})",
             self.name,
             self.priority,
             self.error_norm,
             self.residual,
-            if self.satisfied { "True" } else { "False" }
+            if self.satisfied { "True" } else { "False" },
+            self.level_status
         )
     }
 }
@@ -52,6 +58,10 @@ pub struct PyStepReport {
     /// The solver that computed the command.
     #[pyo3(get)]
     solver: &'static str,
+    /// How the solve ended: `"solved"`, `"damped"` (near a singularity) or `"almost-solved"`
+    /// (a level without a certified optimum, or an iterative solver at reduced accuracy).
+    #[pyo3(get)]
+    status: &'static str,
     /// Whether the closed form produced the answer (no limit active).
     #[pyo3(get)]
     closed_form: bool,
@@ -104,12 +114,14 @@ impl PyStepReport {
                         error_norm: status.error_norm,
                         residual: status.residual_norm,
                         satisfied: status.met,
+                        level_status: status.level_status.name(),
                     },
                 )
             })
             .collect::<PyResult<_>>()?;
         Ok(PyStepReport {
             solver: controller.solver_name(),
+            status: report.status.name(),
             closed_form: report.closed_form,
             iterations: report.iterations,
             damping: report.damping,

@@ -89,6 +89,9 @@ pub struct SimulationLog {
     pub slack: Vec<f64>,
     /// Whether the solver failed and the command is the safe fallback.
     pub fallback: Vec<bool>,
+    /// How many priority levels the solver left without a certified optimum
+    /// ([`LevelStatus::Unsolved`](nullspace_solvers::LevelStatus::Unsolved)).
+    pub unsolved_levels: Vec<u8>,
     /// Which optional columns below are kept (the others stay empty).
     pub extra: ExtraColumns,
     /// The faults injected, if any.
@@ -167,6 +170,7 @@ impl SimulationLog {
             solver_row_violations: Vec::with_capacity(rows),
             slack: Vec::with_capacity(rows),
             fallback: Vec::with_capacity(rows),
+            unsolved_levels: Vec::with_capacity(rows),
             extra: ExtraColumns::default(),
             faults: None,
             applied: Vec::new(),
@@ -261,6 +265,12 @@ impl SimulationLog {
             .push(report.row_violations as u32);
         self.slack.push(report.slack_norm);
         self.fallback.push(record.fallback);
+        let unsolved = report
+            .levels
+            .iter()
+            .filter(|l| l.status == nullspace_solvers::LevelStatus::Unsolved)
+            .count();
+        self.unsolved_levels.push(unsolved as u8);
     }
 
     /// Logs the tasks of a stack: columns `e.<task>.<axis>` and their met flags.

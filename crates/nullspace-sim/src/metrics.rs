@@ -129,6 +129,9 @@ pub struct Metrics {
     pub row_violation_steps: usize,
     /// Steps on which the solver failed and the safe fallback command was sent.
     pub fallback_steps: usize,
+    /// Steps on which the solver left a priority level without a certified optimum (its answer
+    /// was used: the levels above it stand).
+    pub unsolved_level_steps: usize,
     /// How much the QP relaxed the task because the bounds made it impossible.
     pub task_relaxation: Relaxation,
     /// Whether any coordinate ever left its initial value (a run whose every command was
@@ -258,6 +261,7 @@ impl Metrics {
                 .count(),
             row_violation_steps: log.solver_row_violations.iter().filter(|&&n| n > 0).count(),
             fallback_steps: log.fallback.iter().filter(|&&f| f).count(),
+            unsolved_level_steps: log.unsolved_levels.iter().filter(|&&u| u > 0).count(),
             task_relaxation: Relaxation {
                 steps: log.slack.iter().filter(|&&s| s > 1e-6).count(),
                 max_slack: log.slack.iter().copied().fold(0.0, f64::max),

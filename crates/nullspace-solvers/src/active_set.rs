@@ -6,13 +6,14 @@ use nalgebra::DVector;
 
 use crate::active_set_levels::ActiveSetLevels;
 use crate::dual_active_set::{DualActiveSet, Level};
+use crate::exact::ExactLevels;
 use crate::polish::Polisher;
 use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::qp::{FastPath, fast_path};
 use crate::report::{LevelReport, LevelReports};
 use crate::{
-    ClarabelQp, Damping, PseudoInverse, QpFailure, QpSettings, RedundancySolver, SolveReport,
-    SolveStatus, SolverError, VelocityProblem,
+    ClarabelQp, Damping, PseudoInverse, QpFailure, QpFormulation, QpSettings, RedundancySolver,
+    SolveReport, SolveStatus, SolverError, VelocityProblem,
 };
 
 /// Largest task slack (relative to `1 + |b|`) for which a polish is tried.
@@ -92,6 +93,7 @@ pub struct ActiveSetQp {
     engine: DualActiveSet,
     polisher: Polisher,
     levels: ActiveSetLevels,
+    exact: ExactLevels,
     violated: Vec<usize>,
     row_values: DVector<f64>,
     residual: DVector<f64>,
@@ -125,6 +127,7 @@ impl ActiveSetQp {
             engine: DualActiveSet::default(),
             polisher: Polisher::default(),
             levels: ActiveSetLevels::default(),
+            exact: ExactLevels::default(),
             violated: Vec::new(),
             row_values: DVector::zeros(0),
             residual: DVector::zeros(0),
@@ -158,6 +161,9 @@ impl RedundancySolver for ActiveSetQp {
             FastPath::Answer(report) => return Ok(report),
             FastPath::Candidate(closed) => closed,
         };
+        if self.settings.formulation == QpFormulation::Exact {
+            return self.exact.solve(&self.settings, problem, v, closed);
+        }
         if !problem.is_single_level() {
             return self
                 .levels

@@ -238,7 +238,15 @@ fn project_out(basis: &[f64], rank: usize, n: usize, x: &mut [f64]) {
 /// One-sided Jacobi (Hestenes): rotates the n x m columns of `b` until they are mutually
 /// orthogonal, accumulating the rotations in the m x m `v` (set to the identity first), so that
 /// `b_out = b_in v`. The column norms are then the singular values of `b_in`.
-fn one_sided_jacobi(b: &mut [f64], v: &mut [f64], n: usize, m: usize) {
+pub(crate) fn one_sided_jacobi(b: &mut [f64], v: &mut [f64], n: usize, m: usize) {
+    one_sided_jacobi_above(b, v, n, m, 0.0);
+}
+
+/// [`one_sided_jacobi`], leaving alone a pair in which a column is no longer than `floor`:
+/// such a direction is numerically absent, and rotating it against the others converges
+/// slowly (every sweep finds it still not orthogonal to rounding).
+pub(crate) fn one_sided_jacobi_above(b: &mut [f64], v: &mut [f64], n: usize, m: usize, floor: f64) {
+    let floor_squared = floor * floor;
     v.fill(0.0);
     for i in 0..m {
         v[i + i * m] = 1.0;
@@ -249,7 +257,11 @@ fn one_sided_jacobi(b: &mut [f64], v: &mut [f64], n: usize, m: usize) {
             for q in p + 1..m {
                 let (bp, bq) = (&b[p * n..][..n], &b[q * n..][..n]);
                 let (alpha, beta, gamma) = (dot(bp, bp), dot(bq, bq), dot(bp, bq));
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                if gamma == 0.0
+                    || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+                    || alpha <= floor_squared
+                    || beta <= floor_squared
+                {
                     continue;
                 }
                 rotated = true;

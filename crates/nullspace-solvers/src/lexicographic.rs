@@ -8,7 +8,7 @@ use nalgebra::DVector;
 
 use crate::polish::Polisher;
 use crate::pseudo_inverse::{bound_violations, row_violations};
-use crate::report::{LevelReport, LevelReports};
+use crate::report::{LevelReport, LevelReports, LevelStatus};
 use crate::{SolveReport, SolveStatus, VelocityProblem};
 
 /// Relative half-width of the band the slacks of the levels above may move in.
@@ -136,6 +136,9 @@ impl Sequence {
             };
             slack_squared += slack;
             level.slack_norm = slack.sqrt();
+            if k >= progress.solved_levels {
+                level.status = LevelStatus::Unsolved;
+            }
             levels.push(level);
         }
         let (bound_count, worst_bound) = bound_violations(problem, v, &mut self.violated);

@@ -28,6 +28,8 @@ pub mod dense;
 #[cfg(feature = "qp")]
 mod dual_active_set;
 mod error;
+#[cfg(feature = "qp")]
+mod exact;
 mod fixed_closed_form;
 mod hierarchy;
 #[cfg(feature = "qp")]
@@ -48,9 +50,9 @@ pub use error::{MIN_WEIGHT, QpFailure, SolverError};
 pub use problem::VelocityProblem;
 pub use pseudo_inverse::{Damping, PseudoInverse, ROW_TOLERANCE, bound_violations, row_violations};
 #[cfg(feature = "qp")]
-pub use qp::{ClarabelQp, QpMethod, QpSettings};
+pub use qp::{ClarabelQp, QpFormulation, QpMethod, QpSettings};
 pub use report::{
-    LEVEL_TOLERANCE, LevelReport, LevelReports, MAX_LEVELS, SolveReport, SolveStatus,
+    LEVEL_TOLERANCE, LevelReport, LevelReports, LevelStatus, MAX_LEVELS, SolveReport, SolveStatus,
 };
 
 use nalgebra::DVector;

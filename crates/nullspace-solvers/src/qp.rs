@@ -59,6 +59,30 @@ pub struct QpSettings {
     /// are each one method. The active set reads `max_iter` as a floor of its own add/drop
     /// limit and ignores `time_limit` (its worst case is fixed by the shape).
     pub method: QpMethod,
+    /// What the levels minimise when a limit is active (scenario files: `formulation =
+    /// "exact"` or `"penalised"`): each level at its exact optimum (the default), or the
+    /// slack-penalised problem whose levels trade `1/rho` of their residual for the preferred
+    /// velocity. The active set reads it; Clarabel solves the penalised problem.
+    pub formulation: QpFormulation,
+}
+
+/// What a QP's levels minimise when the closed form breaks a limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+#[non_exhaustive]
+pub enum QpFormulation {
+    /// Level by level, each at its exact optimum with the levels above held at what they
+    /// reached, then the preferred velocity among all their optima (the active set's exact
+    /// lexicographic least squares).
+    #[default]
+    Exact,
+    /// `min 1/2 (v - v0)^T M (v - v0) + rho/2 |s|^2` per level, the slacks above held in a
+    /// band: each level is off its optimum by about `1/rho` of the preferred velocity's pull.
+    Penalised,
 }
 
 /// The method of a QP solve: Clarabel's interior point or the dense dual active set.
@@ -107,6 +131,7 @@ impl Default for QpSettings {
             time_limit: f64::INFINITY,
             unbounded: 1e4,
             method: QpMethod::ActiveSet,
+            formulation: QpFormulation::Exact,
         }
     }
 }
@@ -145,6 +170,12 @@ impl QpSettings {
     /// With `method` answering when the closed form breaks a limit.
     pub fn with_method(mut self, method: QpMethod) -> Self {
         self.method = method;
+        self
+    }
+
+    /// With the levels' `formulation`.
+    pub fn with_formulation(mut self, formulation: QpFormulation) -> Self {
+        self.formulation = formulation;
         self
     }
 
@@ -261,6 +292,9 @@ pub struct ClarabelQp {
     residual: DVector<f64>,
     polisher: Polisher,
     levels: LevelQp,
+    /// The certified active set on the same (penalised) problem, for answers Clarabel does not
+    /// certify: built on the first.
+    certified: Option<Box<crate::ActiveSetQp>>,
 }
 
 impl Default for ClarabelQp {
@@ -298,6 +332,34 @@ impl ClarabelQp {
             residual: DVector::zeros(0),
             polisher: Polisher::default(),
             levels: LevelQp::default(),
+            certified: None,
+        }
+    }
+
+    /// The answer of the certified active set on the same penalised problem, when Clarabel's
+    /// own stopped short (`AlmostSolved`) or left a level unsolved; `clarabel` is Clarabel's
+    /// report, kept when the active set does no better.
+    fn certified_instead(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+        clarabel: SolveReport,
+    ) -> Result<SolveReport, SolverError> {
+        let settings = self
+            .settings
+            .with_formulation(QpFormulation::Penalised)
+            .with_fast_path(false);
+        let certified = self
+            .certified
+            .get_or_insert_with(|| Box::new(crate::ActiveSetQp::new(settings)));
+        let mut answer = DVector::zeros(problem.inputs());
+        match certified.solve(problem, &mut answer) {
+            Ok(report) if report.status == SolveStatus::Solved => {
+                v.copy_from(&answer);
+                Ok(report)
+            }
+            // Neither certifies the answer: Clarabel's stands, and says so.
+            _ => Ok(clarabel),
         }
     }
 
@@ -454,9 +516,13 @@ impl RedundancySolver for ClarabelQp {
             FastPath::Candidate(closed) => closed,
         };
         if !problem.is_single_level() {
-            return self
-                .levels
-                .solve(&self.settings, problem, v, closed, &mut self.polisher);
+            let report =
+                self.levels
+                    .solve(&self.settings, problem, v, closed, &mut self.polisher)?;
+            if report.status == SolveStatus::AlmostSolved {
+                return self.certified_instead(problem, v, report);
+            }
+            return Ok(report);
         }
         let (m, n) = problem.jacobian.shape();
         let shape = Shape {
@@ -527,7 +593,7 @@ impl RedundancySolver for ClarabelQp {
             .unwrap_or(f64::NAN);
         level.slack_norm = slack_norm;
         levels.push(level);
-        Ok(SolveReport {
+        let report = SolveReport {
             status,
             iterations,
             closed_form: false,
@@ -540,6 +606,11 @@ impl RedundancySolver for ClarabelQp {
             row_violations: row_count,
             worst_row_violation: worst_row,
             levels,
-        })
+        };
+        if status == SolveStatus::AlmostSolved {
+            // Not solved to tolerance: never used unless the active set certifies no better.
+            return self.certified_instead(problem, v, report);
+        }
+        Ok(report)
     }
 }

@@ -12,6 +12,17 @@ pub enum SolveStatus {
     AlmostSolved,
 }
 
+impl SolveStatus {
+    /// `solved`, `damped` or `almost-solved`, as reports write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolveStatus::Solved => "solved",
+            SolveStatus::Damped => "damped",
+            SolveStatus::AlmostSolved => "almost-solved",
+        }
+    }
+}
+
 /// Facts about one solve, cheap to copy (no heap): the control step stays allocation-free.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -76,6 +87,28 @@ pub const MAX_LEVELS: usize = 6;
 /// of magnitude larger.
 pub const LEVEL_TOLERANCE: f64 = 1e-6;
 
+/// Whether a priority level's answer is its optimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LevelStatus {
+    /// The level is at its optimum with the levels above held: certified by its KKT
+    /// conditions, or answered by the closed form.
+    Optimal,
+    /// No certified optimum: the level's stage stopped at the iteration limit or failed its
+    /// certificate (the exact formulation; the command then holds what it reached), or it was
+    /// left unsolved (the slack-penalised formulation: the answer of the levels above stands).
+    Unsolved,
+}
+
+impl LevelStatus {
+    /// `optimal` or `unsolved`, as summaries write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LevelStatus::Optimal => "optimal",
+            LevelStatus::Unsolved => "unsolved",
+        }
+    }
+}
+
 /// Facts about one priority level of a solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -95,8 +128,10 @@ pub struct LevelReport {
     pub projected_min_singular_value: f64,
     /// Damping `lambda^2` the closed form used at this level (0 away from singularities).
     pub damping: f64,
-    /// Norm of the level's QP slack (0 for the closed form and for hard levels).
+    /// Norm of the level's QP slack (0 for the closed form, hard levels and exact levels).
     pub slack_norm: f64,
+    /// Whether the level is at its optimum.
+    pub status: LevelStatus,
 }
 
 impl LevelReport {
@@ -107,6 +142,7 @@ impl LevelReport {
         projected_min_singular_value: f64::NAN,
         damping: 0.0,
         slack_norm: 0.0,
+        status: LevelStatus::Optimal,
     };
 
     /// A level of `rows` rows with the given facts; `met` is derived from [`LEVEL_TOLERANCE`].

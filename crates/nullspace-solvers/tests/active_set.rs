@@ -9,8 +9,8 @@
 
 use nalgebra::DVector;
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, QpFailure, QpMethod, QpSettings, RedundancySolver, SolveStatus,
-    SolverError, VelocityProblem,
+    ActiveSetQp, ClarabelQp, QpFailure, QpFormulation, QpMethod, QpSettings, RedundancySolver,
+    SolveStatus, SolverError, VelocityProblem,
 };
 
 /// SplitMix64: reproducible without an RNG dependency.
@@ -158,7 +158,10 @@ fn certify(count: usize, seed: u64) -> Tally {
     let mut solvers: Vec<(bool, ActiveSetQp, ClarabelQp)> = [false, true]
         .into_iter()
         .map(|hard| {
-            let settings = QpSettings::default().with_fast_path(false).with_hard(hard);
+            let settings = QpSettings::default()
+                .with_formulation(QpFormulation::Penalised)
+                .with_fast_path(false)
+                .with_hard(hard);
             (
                 hard,
                 ActiveSetQp::new(settings.with_method(QpMethod::ActiveSet)),
@@ -268,12 +271,17 @@ fn warm_started_sequence_matches_cold_starts() {
         p.lower.fill(-0.4);
         p.upper.fill(0.4);
         let mut v = DVector::zeros(5);
-        let report = ActiveSetQp::default().solve(&p, &mut v).unwrap();
+        let report =
+            ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised))
+                .solve(&p, &mut v)
+                .unwrap();
         if !report.closed_form && report.slack_norm == 0.0 {
             break p;
         }
     };
-    let settings = QpSettings::default().with_fast_path(false);
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_fast_path(false);
     let mut warm = ActiveSetQp::new(settings);
     let mut clarabel = ClarabelQp::new(settings);
     let (mut v, mut w, mut cold_v) = (DVector::zeros(5), DVector::zeros(5), DVector::zeros(5));
@@ -306,9 +314,16 @@ fn warm_started_sequence_matches_cold_starts() {
 
 #[test]
 fn method_selects_the_solver() {
-    let settings = QpSettings::default().with_method(QpMethod::ActiveSet);
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_method(QpMethod::ActiveSet);
     assert_eq!(settings.method, QpMethod::ActiveSet);
-    assert_eq!(QpSettings::default().method, QpMethod::ActiveSet);
+    assert_eq!(
+        QpSettings::default()
+            .with_formulation(QpFormulation::Penalised)
+            .method,
+        QpMethod::ActiveSet
+    );
     let solver = settings
         .method
         .solver(settings, nullspace_solvers::Damping::default());
@@ -324,7 +339,9 @@ fn crossed_rows_are_infeasible_and_hard_tasks_beyond_the_bounds_too() {
     p.constraint_matrix.copy_from_slice(&[1.0, -1.0, 0.0, 0.0]);
     p.constraint_bound.copy_from_slice(&[-1.0, -1.0]); // v0 <= -1 and v0 >= 1
     let mut v = DVector::zeros(2);
-    let err = ActiveSetQp::default().solve(&p, &mut v).unwrap_err();
+    let err = ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised))
+        .solve(&p, &mut v)
+        .unwrap_err();
     assert!(
         matches!(
             err,
@@ -339,7 +356,11 @@ fn crossed_rows_are_infeasible_and_hard_tasks_beyond_the_bounds_too() {
     p.jacobian.copy_from_slice(&[1.0, 1.0]);
     p.task_velocity[0] = 2.0;
     p.upper.fill(0.5);
-    let hard = ActiveSetQp::new(QpSettings::default().with_hard(true));
+    let hard = ActiveSetQp::new(
+        QpSettings::default()
+            .with_formulation(QpFormulation::Penalised)
+            .with_hard(true),
+    );
     let err = {
         let mut hard = hard;
         hard.solve(&p, &mut v).unwrap_err()
@@ -355,7 +376,9 @@ fn crossed_rows_are_infeasible_and_hard_tasks_beyond_the_bounds_too() {
         "{err:?}"
     );
     // With slack the same task is met as well as the bounds allow.
-    let report = ActiveSetQp::default().solve(&p, &mut v).unwrap();
+    let report = ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised))
+        .solve(&p, &mut v)
+        .unwrap();
     assert!(
         (v[0] - 0.5).abs() < 1e-12 && (v[1] - 0.5).abs() < 1e-12,
         "{v:?}"

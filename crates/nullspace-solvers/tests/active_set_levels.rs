@@ -37,8 +37,8 @@
 
 use nalgebra::DVector;
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, QpFailure, QpSettings, RedundancySolver, SolveReport, SolverError,
-    VelocityProblem,
+    ActiveSetQp, ClarabelQp, QpFailure, QpFormulation, QpSettings, RedundancySolver, SolveReport,
+    SolverError, VelocityProblem,
 };
 
 mod levels_support;
@@ -217,7 +217,10 @@ fn certify(count: usize, seed: u64, compare_every: usize) -> Tally {
     let mut solvers: Vec<(bool, ActiveSetQp, ClarabelQp)> = [false, true]
         .into_iter()
         .map(|hard| {
-            let settings = QpSettings::default().with_fast_path(false).with_hard(hard);
+            let settings = QpSettings::default()
+                .with_formulation(QpFormulation::Penalised)
+                .with_fast_path(false)
+                .with_hard(hard);
             (hard, ActiveSetQp::new(settings), ClarabelQp::new(settings))
         })
         .collect();

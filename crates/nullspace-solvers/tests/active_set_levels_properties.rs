@@ -3,7 +3,8 @@
 
 use nalgebra::DVector;
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, QpFailure, QpSettings, RedundancySolver, SolverError, VelocityProblem,
+    ActiveSetQp, ClarabelQp, QpFailure, QpFormulation, QpSettings, RedundancySolver, SolverError,
+    VelocityProblem,
 };
 
 mod levels_support;
@@ -34,7 +35,9 @@ fn without_last_level(p: &VelocityProblem) -> VelocityProblem {
 #[test]
 fn lower_levels_move_higher_ones_by_at_most_the_band() {
     let mut rng = Rng(21);
-    let settings = QpSettings::default().with_fast_path(false);
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_fast_path(false);
     let (mut unpolished, mut worst_band_ratio, mut worst_polished) = (0, 0.0f64, 0.0f64);
     for index in 0..600 {
         let settings = settings.with_hard(index % 2 == 1);
@@ -97,7 +100,9 @@ fn warm_started_hierarchy_matches_cold_starts() {
     base.lower.fill(-0.25);
     base.upper.fill(0.25);
     base.set_levels(&[3, 2, 1]).unwrap();
-    let settings = QpSettings::default().with_fast_path(false);
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_fast_path(false);
     let mut warm = ActiveSetQp::new(settings);
     let mut clarabel = ClarabelQp::new(settings);
     let (mut v, mut w, mut cold_v) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
@@ -142,7 +147,9 @@ fn a_hard_level_one_beyond_the_bounds_is_infeasible() {
     p.upper.fill(0.5);
     p.lower.fill(-0.5);
     p.set_levels(&[1, 1]).unwrap();
-    let hard = QpSettings::default().with_hard(true);
+    let hard = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_hard(true);
     let mut v = DVector::zeros(3);
     for solver in [
         &mut ActiveSetQp::new(hard) as &mut dyn RedundancySolver,
@@ -161,7 +168,9 @@ fn a_hard_level_one_beyond_the_bounds_is_infeasible() {
             solver.name()
         );
     }
-    let report = ActiveSetQp::default().solve(&p, &mut v).unwrap();
+    let report = ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised))
+        .solve(&p, &mut v)
+        .unwrap();
     assert!(
         (v[0] - 0.5).abs() < 1e-12 && (v[1] - 0.5).abs() < 1e-12,
         "{v}"

@@ -4,8 +4,8 @@
 
 use nalgebra::{DMatrix, DVector};
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, Damping, PseudoInverse, QpSettings, RedundancySolver, SolveStatus,
-    VelocityProblem,
+    ActiveSetQp, ClarabelQp, Damping, PseudoInverse, QpFormulation, QpSettings, RedundancySolver,
+    SolveStatus, VelocityProblem,
 };
 use proptest::prelude::*;
 
@@ -183,7 +183,7 @@ proptest! {
         let mut case = case;
         case.problem.lower.fill(-limit);
         case.problem.upper.fill(limit);
-        let settings = QpSettings::default().with_fast_path(false);
+        let settings = QpSettings::default().with_formulation(QpFormulation::Penalised).with_fast_path(false);
         let mut solver = ClarabelQp::new(settings);
         let mut v = DVector::zeros(case.problem.inputs());
         let r1 = solver.solve(&case.problem, &mut v).unwrap();
@@ -233,7 +233,7 @@ proptest! {
         let mut v = DVector::zeros(p.inputs());
         let report = PseudoInverse::default().solve(p, &mut v).unwrap();
         prop_assume!(report.status == SolveStatus::Solved);
-        let settings = QpSettings::default().with_fast_path(false);
+        let settings = QpSettings::default().with_formulation(QpFormulation::Penalised).with_fast_path(false);
         let mut qp = ClarabelQp::new(settings);
         let mut w = DVector::zeros(p.inputs());
         let qp_report = qp.solve(p, &mut w).unwrap();
@@ -287,12 +287,16 @@ fn conflicting() -> VelocityProblem {
 #[test]
 fn a_conflicting_level_is_not_met_and_has_no_freedom() {
     let p = conflicting();
-    let qp_settings = QpSettings::default().with_fast_path(false);
+    let qp_settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_fast_path(false);
     let mut solvers: [Box<dyn RedundancySolver>; 5] = [
         Box::new(PseudoInverse::default()),
         Box::new(ClarabelQp::default()),
         Box::new(ClarabelQp::new(qp_settings)),
-        Box::new(ActiveSetQp::default()),
+        Box::new(ActiveSetQp::new(
+            QpSettings::default().with_formulation(QpFormulation::Penalised),
+        )),
         Box::new(ActiveSetQp::new(qp_settings)),
     ];
     for solver in solvers.iter_mut() {
@@ -366,7 +370,9 @@ fn bad_levels_and_task_weights_are_typed_errors() {
 fn a_hard_qp_makes_level_one_hard_and_lower_levels_soft() {
     let mut p = conflicting();
     p.upper.fill(0.6);
-    let settings = QpSettings::default().with_hard(true);
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_hard(true);
     let solvers = || -> [Box<dyn RedundancySolver>; 2] {
         [
             Box::new(ClarabelQp::new(settings)),

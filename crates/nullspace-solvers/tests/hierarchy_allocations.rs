@@ -5,7 +5,8 @@
 
 use nalgebra::{DMatrix, DVector};
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, PseudoInverse, RedundancySolver, VelocityProblem,
+    ActiveSetQp, ClarabelQp, PseudoInverse, QpFormulation, QpSettings, RedundancySolver,
+    VelocityProblem,
 };
 
 fn problem(step: usize) -> VelocityProblem {
@@ -88,7 +89,8 @@ fn active_set_qp_with_active_bounds_allocates_nothing() {
         p.constraint_matrix.fill(1.0);
         p.constraint_bound[0] = 0.1;
     }
-    let mut solver = ActiveSetQp::default();
+    let mut solver =
+        ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised));
     let mut v = DVector::zeros(8);
     let first = solver.solve(&problems[0], &mut v).unwrap();
     assert!(!first.closed_form && first.bound_violations == 0);
@@ -125,7 +127,8 @@ fn active_set_hierarchy_with_active_bounds_allocates_nothing() {
         p.constraint_matrix.fill(1.0);
         p.constraint_bound[0] = 0.1;
     }
-    let mut solver = ActiveSetQp::default();
+    let mut solver =
+        ActiveSetQp::new(QpSettings::default().with_formulation(QpFormulation::Penalised));
     let mut v = DVector::zeros(8);
     let first = solver.solve(&problems[0], &mut v).unwrap();
     assert!(!first.closed_form && first.bound_violations == 0);

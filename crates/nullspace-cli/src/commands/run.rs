@@ -333,6 +333,13 @@ pub fn human_summary(s: &Summary) -> String {
         "  step time        median {:.2} us   p99 {:.2} us   max {:.2} us\n",
         m.solve_time_us.median, m.solve_time_us.p99, m.solve_time_us.max
     );
+    if m.unsolved_level_steps > 0 {
+        out += &format!(
+            "  UNSOLVED         a priority level had no certified optimum on {} of {} steps: the levels above it stand there\n",
+            m.unsolved_level_steps,
+            s.steps + 1
+        );
+    }
     if m.fallback_steps > 0 {
         out += &format!(
             "  FALLBACK         the solver failed on {} of {} steps: those commands are the safe fallback (the closed form scaled into the bounds, or a stop)\n",

@@ -181,6 +181,10 @@ impl Task for BaseHeadingTask {
         "base_heading"
     }
 
+    fn follows_target(&self) -> bool {
+        self.toward.is_none()
+    }
+
     fn rows(&self) -> usize {
         1
     }

@@ -77,6 +77,12 @@ pub trait Task: Send {
         Vec::new()
     }
 
+    /// Whether it follows the target of each step (a trajectory); `false` for a task whose
+    /// targets are in its config (a posture, a heading toward a link), which ignores it.
+    fn follows_target(&self) -> bool {
+        true
+    }
+
     /// Writes its rows at the state in `ctx`, following `target`.
     fn write(
         &mut self,

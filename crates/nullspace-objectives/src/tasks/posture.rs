@@ -92,6 +92,10 @@ impl Task for PostureTask {
         "posture"
     }
 
+    fn follows_target(&self) -> bool {
+        false
+    }
+
     fn rows(&self) -> usize {
         self.rows.len()
     }

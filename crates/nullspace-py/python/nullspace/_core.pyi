@@ -159,12 +159,17 @@ class TaskReport:
     residual: float
     """How far the command is from the task's rows, `|J v - b|` (0 when met)."""
     satisfied: bool
+    level_status: Literal["optimal", "unsolved"]
+    """Whether the task's priority level is at its optimum (`unsolved`: no certified optimum,
+    the levels above it stand)."""
 
 @final
 class StepReport:
     """What the solver said about one step."""
 
     solver: str
+    status: Literal["solved", "damped", "almost-solved"]
+    """How the solve ended (`almost-solved`: a level without a certified optimum)."""
     closed_form: bool
     iterations: int
     damping: float

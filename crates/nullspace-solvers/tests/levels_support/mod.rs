@@ -6,6 +6,8 @@
 use nalgebra::DVector;
 use nullspace_solvers::{SolveReport, VelocityProblem};
 
+pub mod reference;
+
 /// SplitMix64: reproducible without an RNG dependency.
 pub struct Rng(pub u64);
 
@@ -165,4 +167,19 @@ pub fn lexicographic(
     } else {
         Verdict::Tied
     }
+}
+
+/// The largest amount by which `v` breaks a bound or a row of `p` (0 when it keeps them all).
+pub fn worst_violation(p: &VelocityProblem, v: &DVector<f64>) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..v.len() {
+        worst = worst.max(v[i] - p.upper[i]).max(p.lower[i] - v[i]);
+    }
+    for r in 0..p.constraint_bound.len() {
+        let gv: f64 = (0..v.len())
+            .map(|j| p.constraint_matrix[(r, j)] * v[j])
+            .sum();
+        worst = worst.max(gv - p.constraint_bound[r]);
+    }
+    worst
 }

@@ -1,0 +1,288 @@
+//! Strict priorities solved exactly with limits: one least-squares stage per priority level,
+//! each at its optimum with the levels above held at what they reached, then the preferred
+//! velocity among all lexicographic optima.
+//!
+//! ```text
+//! level k:  minimise |W_k^(1/2) (J_k v - b_k)|^2  s.t.  J_i v = t_i (i < k), limits
+//!           then t_k = J_k v, the value level k reached (unique: the objective is strictly
+//!           convex in J_k v)
+//! last:     minimise 1/2 (v - v0)^T M (v - v0)     s.t.  J_i v = t_i (every level), limits
+//! ```
+//!
+//! where the limits are `lo <= v <= hi` and `G v <= h`. Each stage is the primal active-set
+//! least squares of [`stage`], started from the previous stage's answer (feasible for the next
+//! stage by construction); the first starts from `v0` projected onto the limits (the dual active
+//! set with no task rows, certified; [`QpFailure::PrimalInfeasible`] when the rows and bounds
+//! cross). The last stage is strictly convex, so the command is unique: the same state and
+//! targets give the same command whatever the previous steps. Unlike the slack-penalised
+//! formulation (`rho`), no level trades any of its residual for the preferred velocity.
+//!
+//! A stage that its certificate refuses (the iteration limit, rounding) is reported as
+//! [`LevelStatus::Unsolved`] in its level's report, with the value it reached held for the levels
+//! below; the step's status is then [`SolveStatus::AlmostSolved`]. A hard level 1
+//! (`QpSettings::hard`) whose optimum leaves a residual is [`QpFailure::PrimalInfeasible`].
+
+mod stage;
+
+use nalgebra::DVector;
+
+use crate::dual_active_set::{DualActiveSet, Level};
+use crate::pseudo_inverse::{bound_violations, row_violations};
+use crate::report::{LevelReport, LevelReports, LevelStatus};
+use crate::{QpFailure, QpSettings, SolveReport, SolveStatus, SolverError, VelocityProblem};
+
+pub(crate) use stage::STAGE_TOLERANCE;
+use stage::{Held, Objective, Stage, StageEnd};
+
+/// Buffers of the exact lexicographic solve (sized on the first solve of a shape).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ExactLevels {
+    stage: Stage,
+    start: DualActiveSet,
+    /// The last stage is strictly convex: the dual active set solves it, on `held_problem`
+    /// (the problem with every task row's target the value its level reached, all hard).
+    last: DualActiveSet,
+    held_problem: Option<VelocityProblem>,
+    x: Vec<f64>,
+    held: Vec<bool>,
+    targets: Vec<f64>,
+    residual: DVector<f64>,
+    violated: Vec<usize>,
+    row_values: DVector<f64>,
+}
+
+impl ExactLevels {
+    /// Solves `problem` (valid, settings valid) into `v`; `closed` is the closed-form
+    /// hierarchy's report when it was computable (for the levels' projected singular values).
+    pub(crate) fn solve(
+        &mut self,
+        settings: &QpSettings,
+        problem: &VelocityProblem,
+        v: &mut DVector<f64>,
+        closed: Option<SolveReport>,
+    ) -> Result<SolveReport, SolverError> {
+        let (m, n) = problem.jacobian.shape();
+        self.held.resize(m, false);
+        self.held.fill(false);
+        self.targets.resize(m, 0.0);
+        self.x.resize(n, 0.0);
+        let mut iterations = self.feasible_start(settings, problem)?;
+        let mut statuses = [LevelStatus::Optimal; crate::MAX_LEVELS];
+        for (k, status) in statuses.iter_mut().enumerate().take(problem.level_count()) {
+            let rows = problem.level_rows(k);
+            let held = Held {
+                rows: &self.held,
+                targets: &self.targets,
+            };
+            let end = self.stage.solve(
+                problem,
+                Objective::Rows(rows.start, rows.end),
+                held,
+                &self.x,
+                settings.max_iter,
+            );
+            iterations = iterations.saturating_add(self.stage.iterations);
+            match end {
+                StageEnd::Overflow => {
+                    return Err(SolverError::Overflow {
+                        what: "a priority level's least squares",
+                    });
+                }
+                StageEnd::Uncertified => *status = LevelStatus::Unsolved,
+                StageEnd::Certified => {}
+            }
+            self.x.copy_from_slice(&self.stage.x);
+            for r in rows.clone() {
+                let value: f64 = (0..n).map(|j| problem.jacobian[(r, j)] * self.x[j]).sum();
+                self.targets[r] = value;
+                self.held[r] = true;
+            }
+            if k == 0 && settings.hard && !self.level_exact(problem, rows) {
+                return Err(SolverError::QpFailed {
+                    status: QpFailure::PrimalInfeasible,
+                    iterations,
+                });
+            }
+        }
+        let preferred_certified = match self.last_stage_by_dual(settings, problem) {
+            Some(spent) => {
+                iterations = iterations.saturating_add(spent);
+                true
+            }
+            None => {
+                // The dual method could not certify it (degenerate rows): the primal stage.
+                let held = Held {
+                    rows: &self.held,
+                    targets: &self.targets,
+                };
+                let end = self.stage.solve(
+                    problem,
+                    Objective::Preferred,
+                    held,
+                    &self.x,
+                    settings.max_iter,
+                );
+                iterations = iterations.saturating_add(self.stage.iterations);
+                if end == StageEnd::Overflow {
+                    return Err(SolverError::Overflow {
+                        what: "the preferred velocity's least squares",
+                    });
+                }
+                if end == StageEnd::Certified {
+                    self.x.copy_from_slice(&self.stage.x);
+                }
+                end == StageEnd::Certified
+            }
+        };
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = self.x[i].clamp(problem.lower[i], problem.upper[i]);
+        }
+        Ok(self.report(
+            problem,
+            v,
+            closed,
+            &statuses,
+            iterations,
+            preferred_certified,
+        ))
+    }
+
+    /// The last stage, `min 1/2 (v - v0)^T M (v - v0)` with every level held as an equality on
+    /// what it reached, by the certified dual active set; its iterations, or `None` when it
+    /// cannot certify an answer (then `x` is unchanged).
+    fn last_stage_by_dual(
+        &mut self,
+        settings: &QpSettings,
+        problem: &VelocityProblem,
+    ) -> Option<u32> {
+        let held = self.held_problem.get_or_insert_with(|| problem.clone());
+        if held.jacobian.shape() != problem.jacobian.shape()
+            || held.constraint_matrix.shape() != problem.constraint_matrix.shape()
+        {
+            *held = problem.clone();
+        } else {
+            held.jacobian.copy_from(&problem.jacobian);
+            held.preferred.copy_from(&problem.preferred);
+            held.weights.copy_from(&problem.weights);
+            held.lower.copy_from(&problem.lower);
+            held.upper.copy_from(&problem.upper);
+            held.constraint_matrix.copy_from(&problem.constraint_matrix);
+            held.constraint_bound.copy_from(&problem.constraint_bound);
+        }
+        held.clear_levels();
+        held.task_velocity.copy_from_slice(&self.targets);
+        let engine = &mut self.last;
+        let rows = problem.task_rows();
+        let outcome = engine.solve(
+            held,
+            Level::single(rows, true),
+            settings.rho,
+            settings.max_iter,
+        );
+        if outcome.is_err() || !engine.certify(held) {
+            return None;
+        }
+        self.x.copy_from_slice(&engine.x[..problem.inputs()]);
+        Some(engine.iterations)
+    }
+
+    /// `v0` projected onto the limits, into `x`: the clamp when there are no rows `G v <= h`,
+    /// else the certified dual active set with no task rows.
+    fn feasible_start(
+        &mut self,
+        settings: &QpSettings,
+        problem: &VelocityProblem,
+    ) -> Result<u32, SolverError> {
+        if problem.constraint_bound.is_empty() {
+            for (i, x) in self.x.iter_mut().enumerate() {
+                *x = problem.preferred[i].clamp(problem.lower[i], problem.upper[i]);
+            }
+            return Ok(0);
+        }
+        let engine = &mut self.start;
+        let outcome = engine.solve(
+            problem,
+            Level::single(0, false),
+            settings.rho,
+            settings.max_iter,
+        );
+        let iterations = engine.iterations;
+        match outcome {
+            Err(status) => Err(SolverError::QpFailed { status, iterations }),
+            Ok(()) if !engine.certify(problem) => Err(SolverError::QpFailed {
+                status: QpFailure::NumericalError,
+                iterations,
+            }),
+            Ok(()) => {
+                self.x.copy_from_slice(&engine.x[..problem.inputs()]);
+                Ok(iterations)
+            }
+        }
+    }
+
+    /// Whether the rows `rows` hold exactly at `x` (to the stage tolerance).
+    fn level_exact(&self, problem: &VelocityProblem, rows: std::ops::Range<usize>) -> bool {
+        rows.into_iter().all(|r| {
+            let b = problem.task_velocity[r];
+            let spread: f64 = (0..problem.inputs())
+                .map(|j| (problem.jacobian[(r, j)] * self.x[j]).abs())
+                .sum();
+            (self.targets[r] - b).abs() <= STAGE_TOLERANCE * (1.0 + b.abs() + spread)
+        })
+    }
+
+    fn report(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &DVector<f64>,
+        closed: Option<SolveReport>,
+        statuses: &[LevelStatus],
+        iterations: u32,
+        preferred_certified: bool,
+    ) -> SolveReport {
+        let m = problem.task_rows();
+        if self.residual.len() != m {
+            self.residual = DVector::zeros(m);
+        }
+        self.residual.copy_from(&problem.task_velocity);
+        self.residual.gemv(1.0, &problem.jacobian, v, -1.0);
+        let mut levels = LevelReports::default();
+        let mut all_optimal = preferred_certified;
+        for (k, &status) in statuses.iter().enumerate().take(problem.level_count()) {
+            let rows = problem.level_rows(k);
+            let residual = self.residual.rows(rows.start, rows.len()).norm();
+            let task = problem.task_velocity.rows(rows.start, rows.len()).norm();
+            let mut level = LevelReport::new(rows.len(), residual, task);
+            level.projected_min_singular_value = closed
+                .and_then(|c| c.levels.get(k).map(|l| l.projected_min_singular_value))
+                .unwrap_or(f64::NAN);
+            level.status = status;
+            all_optimal &= status == LevelStatus::Optimal;
+            levels.push(level);
+        }
+        let (bound_count, worst_bound) = bound_violations(problem, v, &mut self.violated);
+        let rows = problem.constraint_bound.len();
+        if self.row_values.len() != rows {
+            self.row_values = DVector::zeros(rows);
+        }
+        let (row_count, worst_row) = row_violations(problem, v, &mut self.row_values);
+        SolveReport {
+            status: if all_optimal {
+                SolveStatus::Solved
+            } else {
+                SolveStatus::AlmostSolved
+            },
+            iterations,
+            closed_form: false,
+            damping: 0.0,
+            min_eigenvalue: closed.map_or(f64::NAN, |c| c.min_eigenvalue),
+            residual_norm: self.residual.norm(),
+            slack_norm: 0.0,
+            bound_violations: bound_count,
+            worst_bound_violation: worst_bound,
+            row_violations: row_count,
+            worst_row_violation: worst_row,
+            levels,
+        }
+    }
+}

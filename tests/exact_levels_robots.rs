@@ -1,0 +1,450 @@
+//! Strict priorities on the shipped robots, as a downstream app gets them: every level at its
+//! exact optimum (against the exact lexicographic reference of the solver tests), no level
+//! dropped, and the same command whatever the controller's history.
+
+mod support;
+
+#[path = "../crates/nullspace-solvers/tests/levels_support/reference.rs"]
+mod reference;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::DVector;
+use nullspace_cli::scenario::Scenario;
+use nullspace_kinematics::KinematicModel;
+use nullspace_solvers::{LevelStatus, SolveReport, VelocityProblem};
+use support::ROOT;
+
+/// Loads a scenario written in `text` (its `robot` relative to `robots/<robot>/`).
+fn scenario(robot: &str, text: &str, sets: &[String]) -> (tempfile::TempDir, Scenario) {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest: PathBuf = Path::new(ROOT)
+        .join("robots")
+        .join(robot)
+        .join("robot.toml");
+    let file = dir.path().join("stack.toml");
+    let text = format!("robot = {:?}\n{text}", manifest.display().to_string());
+    std::fs::write(&file, text).unwrap();
+    let scenario = Scenario::load(&file, sets).unwrap();
+    (dir, scenario)
+}
+
+/// The problem and report of the first step of `scenario` with the QP.
+fn first_step(scenario: &Scenario) -> (VelocityProblem, SolveReport, DVector<f64>) {
+    let mut problem = None;
+    let simulation = scenario.simulation().unwrap();
+    simulation
+        .run_inspecting(|k, controller| {
+            if k == 0 {
+                problem = Some((
+                    controller.problem().clone(),
+                    *controller.last_report(),
+                    controller.command().clone(),
+                ));
+            }
+        })
+        .unwrap();
+    problem.unwrap()
+}
+
+/// `|J_k v - b_k|` of every level.
+fn residuals(p: &VelocityProblem, v: &DVector<f64>) -> Vec<f64> {
+    (0..p.level_count())
+        .map(|k| {
+            let rows = p.level_rows(k);
+            let r = p.jacobian.rows(rows.start, rows.len()) * v
+                - p.task_velocity.rows(rows.start, rows.len());
+            r.norm()
+        })
+        .collect()
+}
+
+/// The dropped level of the issue that asked for exact levels: Clarabel and the penalised
+/// active set both answered with level 2's residual at 45.3244 (the command of level 1
+/// alone); the exact optimum is 44.0975, joint 1 at 2.175 rad/s.
+#[test]
+fn the_dropped_level_is_at_its_exact_optimum() {
+    let text = r#"
+duration = 0.05
+period = 0.05
+solver = "qp"
+
+[[tasks]]
+name = "flange"
+kind = "position"
+priority = 1
+gains = [0.44]
+trajectory = { x = -0.534, y = -0.349, z = 0.669 }
+
+[[tasks]]
+name = "posture"
+kind = "posture"
+priority = 2
+gains = [0.44]
+targets = { panda_joint1 = -2.04, panda_joint2 = -0.84, panda_joint4 = -2.02, panda_joint6 = 0.32, panda_joint7 = -0.03 }
+
+[initial]
+q = [-0.456, -0.278, 0.248, -2.888, -1.762, -2.885, -3.071, 2.89, 3.746, -1.402]
+"#;
+    let (_dir, scenario) = scenario("omni-panda", text, &[]);
+    let (problem, report, command) = first_step(&scenario);
+    assert!(!report.closed_form);
+    assert!(
+        report
+            .levels
+            .iter()
+            .all(|l| l.status == LevelStatus::Optimal)
+    );
+    let r = residuals(&problem, &command);
+    assert!((r[0] - 0.382272).abs() < 1e-5, "{r:?}");
+    assert!((r[1] - 44.0975).abs() < 1e-3, "{r:?}");
+    let reference = reference::exact_reference(&problem).expect("the reference solves it");
+    let theirs = residuals(&problem, &reference);
+    assert!(
+        (r[1] - theirs[1]).abs() < 1e-6 * (1.0 + theirs[1]),
+        "{r:?} {theirs:?}"
+    );
+    let robot: &dyn KinematicModel = scenario.robot.as_ref();
+    let joint1 = robot
+        .input_names()
+        .iter()
+        .position(|n| n == "panda_joint1")
+        .unwrap();
+    assert!(
+        (command[joint1] - 2.175).abs() < 1e-3,
+        "{}",
+        command[joint1]
+    );
+}
+
+/// SplitMix64, for reproducible states.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Stacks of two and three levels on AKASHA, the omnidirectional Panda and the two-armed
+/// Panda: positions, orientations, poses, relative poses, headings and postures, with their
+/// gains, weights and input weights drawn per stack.
+fn stacks(rng: &mut Rng) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
+    for _ in 0..4 {
+        let g = |rng: &mut Rng| format!("{:.3}", rng.uniform(0.2, 0.95));
+        let w = |rng: &mut Rng| format!("{:.3}", rng.uniform(0.3, 3.0));
+        out.push((
+            "akasha",
+            format!(
+                r#"
+[[tasks]]
+name = "tool"
+kind = "position"
+gains = [{}]
+[[tasks]]
+name = "heading"
+kind = "base_heading"
+priority = 2
+toward = "tool"
+gains = [{}]
+[[tasks]]
+name = "posture"
+kind = "posture"
+priority = 3
+gains = [{}]
+weight = {}
+targets = {{ q2 = 1.22, q3 = -1.05 }}
+[input_weights]
+u = {}
+q2 = {}
+"#,
+                g(rng),
+                g(rng),
+                g(rng),
+                w(rng),
+                w(rng),
+                w(rng)
+            ),
+        ));
+        out.push((
+            "omni-panda",
+            format!(
+                r#"
+[[tasks]]
+name = "flange"
+kind = "pose"
+gains = [{}]
+[[tasks]]
+name = "posture"
+kind = "posture"
+priority = 2
+gains = [{}]
+targets = {{ panda_joint1 = -2.04, panda_joint2 = -0.84, panda_joint4 = -2.02, panda_joint6 = 0.32 }}
+[[tasks]]
+name = "heading"
+kind = "base_heading"
+priority = 3
+gains = [{}]
+[input_weights]
+vx = {}
+panda_joint4 = {}
+"#,
+                g(rng),
+                g(rng),
+                g(rng),
+                w(rng),
+                w(rng)
+            ),
+        ));
+        out.push((
+            "dual-panda",
+            format!(
+                r#"
+[[tasks]]
+name = "grip"
+kind = "relative_pose"
+frame = "left_tcp"
+relative_to = "right_tcp"
+gains = [{}]
+[[tasks]]
+name = "box"
+kind = "position"
+frame = "left_tcp"
+priority = 2
+gains = [{}]
+weight = {}
+[[tasks]]
+name = "elbows"
+kind = "posture"
+priority = 3
+gains = [{}]
+targets = {{ left_joint4 = -1.973, right_joint4 = -1.973 }}
+"#,
+                g(rng),
+                g(rng),
+                w(rng),
+                g(rng)
+            ),
+        ));
+    }
+    out
+}
+
+/// Random targets of the stack's tasks at `q`: near the current pose or far from it, turned,
+/// moving or still (a target pair).
+fn targets(
+    rng: &mut Rng,
+    controller: &nullspace_control::TrackingController,
+) -> Vec<nullspace_objectives::tasks::TaskTarget> {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    (0..controller.task_count())
+        .map(|_| {
+            let reach = if rng.uniform(0.0, 1.0) < 0.3 {
+                3.0
+            } else {
+                0.6
+            };
+            let p = Vector3::new(
+                rng.uniform(-reach, reach),
+                rng.uniform(-reach, reach),
+                rng.uniform(0.2, 1.4),
+            );
+            let r = UnitQuaternion::from_euler_angles(
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-1.5, 1.5),
+                rng.uniform(-3.0, 3.0),
+            );
+            let now = Isometry3::from_parts(Translation3::from(p), r);
+            let step = Vector3::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0.0);
+            let next = Isometry3::from_parts(Translation3::from(p + step), r);
+            nullspace_objectives::tasks::TaskTarget { now, next }
+        })
+        .collect()
+}
+
+/// States of the three robots (480 here, 2,400 with `NULLSPACE_ROBOT_STATES=200`), each a step
+/// of a stack with random targets: the command of the default QP against the exact
+/// lexicographic reference on the step's own problem.
+#[test]
+fn every_level_of_robot_stacks_is_at_its_exact_optimum() {
+    // 12 stacks of 40 states here; `NULLSPACE_ROBOT_STATES=200` (2,400 states) for the figures.
+    let states: usize = std::env::var("NULLSPACE_ROBOT_STATES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40);
+    let mut rng = Rng(0x5eed_1e5e);
+    let (mut active, mut compared, mut equal, mut no_reference) = (0, 0, 0, 0);
+    let mut worst: f64 = 0.0;
+    let mut failures = Vec::new();
+    for (robot, text) in stacks(&mut rng) {
+        let header = "duration = 1\nperiod = 0.05\nsolver = \"qp\"\n";
+        let q0 = match robot {
+            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
+            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
+            _ => {
+                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
+            }
+        };
+        let full = format!("{header}{text}\n[initial]\nq = {q0}\n");
+        let (_dir, scenario) = scenario_per_step(robot, &full);
+        let mut controller = scenario.assemble().unwrap().controller;
+        let model = controller.model().clone();
+        let limits = model.limits().clone();
+        for _ in 0..states {
+            let q: Vec<f64> = (0..model.nq())
+                .map(|i| {
+                    let (lo, hi) = (limits.position_lower[i], limits.position_upper[i]);
+                    let (lo, hi) = (lo.max(-3.0), hi.min(3.0));
+                    rng.uniform(lo, hi)
+                })
+                .collect();
+            let targets = targets(&mut rng, &controller);
+            let Ok(step) = controller.step_tasks(&q, None, &targets) else {
+                continue;
+            };
+            if step.fallback.is_some() || step.report.closed_form {
+                continue;
+            }
+            active += 1;
+            let (report, command) = (*step.report, step.command.clone());
+            let problem = controller.problem().clone();
+            if report
+                .levels
+                .iter()
+                .any(|l| l.status != LevelStatus::Optimal)
+            {
+                failures.push(format!("{robot}: a level unsolved at q = {q:?}"));
+                continue;
+            }
+            let Some(reference) = reference::exact_reference(&problem) else {
+                no_reference += 1;
+                continue;
+            };
+            compared += 1;
+            let (ours, theirs) = (
+                residuals(&problem, &command),
+                residuals(&problem, &reference),
+            );
+            for k in 0..ours.len() {
+                let b = problem
+                    .task_velocity
+                    .rows(problem.level_rows(k).start, problem.level_rows(k).len())
+                    .norm();
+                let tolerance = 1e-6 * (1.0 + b);
+                if ours[k] > theirs[k] + tolerance {
+                    failures.push(format!(
+                        "{robot}: level {} residual {} above the reference's {} at q = {q:?}",
+                        k + 1,
+                        ours[k],
+                        theirs[k]
+                    ));
+                    break;
+                }
+                if ours[k] < theirs[k] - 1e-9 * (1.0 + b) {
+                    // Better than the reference at a level (which may trade a little of it for
+                    // a lower one): the rest is not comparable.
+                    break;
+                }
+            }
+            let difference = (&command - &reference).amax();
+            worst = worst.max(difference);
+            if difference <= 1e-5 * (1.0 + reference.amax()) {
+                equal += 1;
+            }
+        }
+    }
+    println!(
+        "{active} states with a limit active, {compared} compared with the reference ({no_reference} \
+         without one), {equal} equal commands, worst difference {worst:.2e}"
+    );
+    assert!(
+        failures.is_empty(),
+        "{}:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    assert!(
+        active * 2 >= states * 12,
+        "only {active} states with a limit active"
+    );
+    assert!(
+        compared * 10 >= active * 9,
+        "{compared} of {active} compared"
+    );
+    assert!(equal * 100 >= compared * 99, "{equal} of {compared} equal");
+}
+
+/// A scenario for a controller driven by the test (targets with each step).
+fn scenario_per_step(robot: &str, text: &str) -> (tempfile::TempDir, Scenario) {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest: PathBuf = Path::new(ROOT)
+        .join("robots")
+        .join(robot)
+        .join("robot.toml");
+    let file = dir.path().join("stack.toml");
+    std::fs::write(
+        &file,
+        format!("robot = {:?}\n{text}", manifest.display().to_string()),
+    )
+    .unwrap();
+    let spec_text = std::fs::read_to_string(&file).unwrap();
+    let table: toml::Table = toml::from_str(&spec_text).unwrap();
+    let spec = nullspace_cli::scenario::spec_from_value(&file, toml::Value::Table(table)).unwrap();
+    let loaded = nullspace_kinematics::load_robot(&manifest, None, None).unwrap();
+    let scenario = Scenario::from_parts(
+        &file,
+        spec,
+        std::sync::Arc::new(loaded),
+        nullspace_cli::scenario::Targets::PerStep,
+    )
+    .unwrap();
+    (dir, scenario)
+}
+
+/// Every step of the shipped stacks, replayed on a fresh solver: the same problem gives the
+/// same command whatever the solver solved before (warm starts change the speed, never the
+/// answer).
+#[test]
+fn answers_do_not_depend_on_history() {
+    for file in [
+        "robots/akasha/experiment3.toml",
+        "robots/dual-panda/carry.toml",
+        "robots/dual-panda/reach.toml",
+    ] {
+        let path = Path::new(ROOT).join(file);
+        let scenario = Scenario::load(&path, &["solver=\"qp\"".into()]).unwrap();
+        let settings = scenario.spec.qp;
+        let damping = scenario.spec.pseudo_inverse;
+        let mut worst: f64 = 0.0;
+        let mut steps = 0;
+        scenario
+            .simulation()
+            .unwrap()
+            .run_inspecting(|_, controller| {
+                if controller.last_report().closed_form {
+                    return;
+                }
+                let mut fresh = settings.method.solver(settings, damping);
+                let mut v = DVector::zeros(controller.problem().inputs());
+                if fresh.solve(controller.problem(), &mut v).is_ok() {
+                    worst = worst.max((&v - controller.command()).amax());
+                    steps += 1;
+                }
+            })
+            .unwrap();
+        println!("{file}: {steps} steps with a limit active, worst difference {worst:.2e}");
+        assert!(
+            worst <= 1e-9,
+            "{file}: a fresh solver answers {worst:.2e} apart"
+        );
+    }
+}
