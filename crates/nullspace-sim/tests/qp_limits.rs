@@ -11,7 +11,7 @@ use nullspace_kinematics::{AkashaModel, KinematicModel, Limits};
 use nullspace_sim::{
     Actuator, ExpressionTrajectory, LIMIT_TOLERANCE, Metrics, PlantKind, Simulation, SimulationLog,
 };
-use nullspace_solvers::{ClarabelQp, QpSettings, RedundancySolver};
+use nullspace_solvers::{ClarabelQp, QpFormulation, QpSettings, RedundancySolver};
 use proptest::prelude::*;
 
 /// Clarabel's feasibility tolerance, scaled by a period: the most a solved bound can be missed by.
@@ -175,7 +175,13 @@ fn impossible_tasks_relax_through_the_slack_and_say_so() {
 #[test]
 fn clarabel_failures_reach_the_fallback_never_a_nan() {
     let limits = AkashaModel::default().limits().clone();
-    let failing = ClarabelQp::new(QpSettings::default().with_max_iter(1).with_fast_path(false));
+    // The penalised form's iteration limit is a failure (the exact form's stages hand over to
+    // the active set's instead).
+    let settings = QpSettings::default()
+        .with_formulation(QpFormulation::Penalised)
+        .with_max_iter(1)
+        .with_fast_path(false);
+    let failing = ClarabelQp::new(settings);
     let log = run(
         Box::new(failing),
         EXPERIMENT1_PATH,

@@ -175,7 +175,10 @@ mod tests {
             let w = solve(&mut forced, &settings, &p);
             assert_eq!(forced.fallbacks(), 2);
             let mut reference = DVector::zeros(6);
-            ClarabelQp::new(settings).solve(&p, &mut reference).unwrap();
+            let penalised = settings.with_formulation(crate::QpFormulation::Penalised);
+            ClarabelQp::new(penalised)
+                .solve(&p, &mut reference)
+                .unwrap();
             assert!((&w - &reference).amax() < 1e-9, "{w} {reference}");
             assert!((&v - &reference).amax() < 1e-6, "{v} {reference}");
         }

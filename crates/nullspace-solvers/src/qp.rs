@@ -295,6 +295,9 @@ pub struct ClarabelQp {
     /// The certified active set on the same (penalised) problem, for answers Clarabel does not
     /// certify: built on the first.
     certified: Option<Box<crate::ActiveSetQp>>,
+    /// The exact levels by Clarabel, and by the active set when a stage is not solved.
+    exact_clarabel: crate::exact::ExactClarabel,
+    exact: crate::exact::ExactLevels,
 }
 
 impl Default for ClarabelQp {
@@ -333,6 +336,8 @@ impl ClarabelQp {
             polisher: Polisher::default(),
             levels: LevelQp::default(),
             certified: None,
+            exact_clarabel: crate::exact::ExactClarabel::default(),
+            exact: crate::exact::ExactLevels::default(),
         }
     }
 
@@ -515,6 +520,17 @@ impl RedundancySolver for ClarabelQp {
             FastPath::Answer(report) => return Ok(report),
             FastPath::Candidate(closed) => closed,
         };
+        if self.settings.formulation == QpFormulation::Exact {
+            let solved = self.exact_clarabel.solve(&self.settings, problem, v)?;
+            // A hard level 1 is decided at the stage tolerance, finer than Clarabel's.
+            let hard_met = !self.settings.hard || crate::exact::level_met(problem, v.as_slice(), 0);
+            if solved && hard_met {
+                let iterations = self.exact_clarabel.iterations;
+                return Ok(self.exact.report_of(problem, v, closed, iterations));
+            }
+            // A stage short of Clarabel's tolerance: the active set's exact levels, certified.
+            return self.exact.solve(&self.settings, problem, v, closed);
+        }
         if !problem.is_single_level() {
             let report =
                 self.levels

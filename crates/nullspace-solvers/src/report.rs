@@ -40,7 +40,8 @@ pub struct SolveReport {
     pub min_eigenvalue: f64,
     /// Norm of the task residual `J v - b`.
     pub residual_norm: f64,
-    /// Norm of the task slack (0 for solvers without slack).
+    /// Norm of the task slack: what the QP left of `J v = b` (the residual for the exact
+    /// levels, the slack variables for the penalised ones; 0 for the closed form).
     pub slack_norm: f64,
     /// Number of inputs outside `lo <= v <= hi` (the closed form reports, it does not clamp).
     pub bound_violations: usize,
@@ -128,7 +129,8 @@ pub struct LevelReport {
     pub projected_min_singular_value: f64,
     /// Damping `lambda^2` the closed form used at this level (0 away from singularities).
     pub damping: f64,
-    /// Norm of the level's QP slack (0 for the closed form, hard levels and exact levels).
+    /// Norm of the level's QP slack (its residual for exact levels; 0 for the closed form and
+    /// hard levels).
     pub slack_norm: f64,
     /// Whether the level is at its optimum.
     pub status: LevelStatus,

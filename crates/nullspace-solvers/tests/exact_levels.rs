@@ -8,7 +8,8 @@ mod levels_support;
 
 use nalgebra::DVector;
 use nullspace_solvers::{
-    ActiveSetQp, LevelStatus, QpSettings, RedundancySolver, SolverError, VelocityProblem,
+    ActiveSetQp, ClarabelQp, LevelStatus, QpSettings, RedundancySolver, SolverError,
+    VelocityProblem,
 };
 
 use levels_support::reference::exact_reference;
@@ -48,6 +49,14 @@ struct Tally {
 }
 
 fn run(seed: u64, cases: usize) -> Tally {
+    run_with(seed, cases, |settings| Box::new(ActiveSetQp::new(settings)))
+}
+
+fn run_with(
+    seed: u64,
+    cases: usize,
+    solver: impl Fn(QpSettings) -> Box<dyn RedundancySolver>,
+) -> Tally {
     let mut rng = Rng(seed);
     let mut tally = Tally {
         compared: 0,
@@ -63,7 +72,7 @@ fn run(seed: u64, cases: usize) -> Tally {
     for case in 0..cases {
         let p: VelocityProblem = random_problem(&mut rng);
         let mut v = DVector::zeros(p.inputs());
-        let outcome = ActiveSetQp::new(settings).solve(&p, &mut v);
+        let outcome = solver(settings).solve(&p, &mut v);
         let reference = exact_reference(&p);
         let report = match outcome {
             Ok(report) => report,
@@ -162,6 +171,17 @@ fn holds(tally: &Tally, cases: usize) {
 #[test]
 fn every_level_at_least_as_good_as_the_exact_reference() {
     holds(&run(0x1e5e_1e5e, 1000), 1000);
+}
+
+/// Clarabel's exact levels (`ClarabelQp`, whose stages fall back to the active set's when
+/// Clarabel does not solve one to its tolerance) hold the same: every level at least the
+/// reference's, the same command.
+#[test]
+fn clarabels_exact_levels_are_at_least_as_good_as_the_exact_reference() {
+    holds(
+        &run_with(0xc1a2_abe1, 300, |s| Box::new(ClarabelQp::new(s))),
+        300,
+    );
 }
 
 /// The certification run of `.ci/run` (release): 20,000 random hierarchies.

@@ -65,7 +65,8 @@ fn qp_hierarchy_on_its_fast_path_allocates_nothing() {
 #[test]
 fn qp_hierarchy_with_active_bounds_allocates_only_in_clarabel() {
     // Clarabel's solve allocates once per call (a single-level QP with active bounds does the
-    // same); the hierarchy adds nothing of its own: one per level.
+    // same); the exact levels add nothing of their own: one per stage, each level's and the
+    // preferred velocity's.
     let mut v = DVector::zeros(8);
     let mut p = problem(0);
     p.lower.fill(-0.05);
@@ -73,7 +74,20 @@ fn qp_hierarchy_with_active_bounds_allocates_only_in_clarabel() {
     let mut qp = ClarabelQp::default();
     let report = qp.solve(&p, &mut v).unwrap();
     assert!(!report.closed_form);
-    assert!(allocations_of(&mut qp, 0.05) <= 2 * 50);
+    let allocations = allocations_of(&mut qp, 0.05);
+    assert!(
+        allocations <= 3 * 50,
+        "{allocations} allocations in 50 solves"
+    );
+    // The penalised levels: one Clarabel call per level.
+    let penalised = QpSettings::default().with_formulation(QpFormulation::Penalised);
+    let mut qp = ClarabelQp::new(penalised);
+    qp.solve(&p, &mut v).unwrap();
+    let allocations = allocations_of(&mut qp, 0.05);
+    assert!(
+        allocations <= 2 * 50,
+        "{allocations} allocations in 50 solves"
+    );
 }
 
 #[test]

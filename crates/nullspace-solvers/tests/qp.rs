@@ -3,8 +3,8 @@
 
 use nalgebra::{DMatrix, DVector};
 use nullspace_solvers::{
-    ClarabelQp, PseudoInverse, QpFailure, QpSettings, RedundancySolver, SolveStatus, SolverError,
-    VelocityProblem,
+    ActiveSetQp, ClarabelQp, PseudoInverse, QpFailure, QpFormulation, QpSettings, RedundancySolver,
+    SolveStatus, SolverError, VelocityProblem,
 };
 use proptest::prelude::*;
 
@@ -137,7 +137,9 @@ fn iteration_limit_is_a_typed_failure() {
     let mut p = random_problem(3, 5, &[0.3, -0.7, 0.1, 0.9, -0.4, 0.2, 0.5]);
     p.lower.fill(-0.05);
     p.upper.fill(0.05);
-    let mut solver = ClarabelQp::new(QpSettings::default().with_max_iter(1).with_fast_path(false));
+    let settings = QpSettings::default().with_max_iter(1).with_fast_path(false);
+    let penalised = settings.with_formulation(QpFormulation::Penalised);
+    let mut solver = ClarabelQp::new(penalised);
     let mut v = DVector::zeros(5);
     let err = solver.solve(&p, &mut v).unwrap_err();
     assert_eq!(
@@ -147,6 +149,13 @@ fn iteration_limit_is_a_typed_failure() {
             iterations: 1
         }
     );
+    // The exact levels hand a stage Clarabel did not finish to the active set's, which certify
+    // the same answer the active set gives alone.
+    let report = ClarabelQp::new(settings).solve(&p, &mut v).unwrap();
+    assert_eq!(report.status, SolveStatus::Solved);
+    let mut alone = DVector::zeros(5);
+    ActiveSetQp::new(settings).solve(&p, &mut alone).unwrap();
+    assert!((&v - &alone).amax() < 1e-9, "{v} {alone}");
 }
 
 #[test]

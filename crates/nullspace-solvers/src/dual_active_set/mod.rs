@@ -219,12 +219,17 @@ impl DualActiveSet {
     }
 
     /// Adds constraint `id` as an active column (its normal is in `c` and orthogonalised).
-    fn push(&mut self, id: usize, norm: f64, multiplier: f64) {
+    fn push(&mut self, id: usize, norm: f64, multiplier: f64) -> Result<(), QpFailure> {
         let k = self.active.len();
+        if k >= self.dim {
+            // More independent normals than dimensions: rounding on extreme data, not a basis.
+            return Err(QpFailure::NumericalError);
+        }
         self.append(k, norm);
         self.active.push(id);
         self.is_active[id] = true;
         self.lam[k] = multiplier;
+        Ok(())
     }
 
     /// Solves `level` of `problem` (see [`Level`]); the answer is in `x`. `rho` weighs the slack.
@@ -284,7 +289,7 @@ impl DualActiveSet {
                 }
                 return Err(QpFailure::PrimalInfeasible);
             }
-            self.push(e, norm, 0.0);
+            self.push(e, norm, 0.0)?;
         }
         // Warm start: the previous active inequalities, then drop negative multipliers.
         for index in 0..self.warm.len() {
@@ -298,7 +303,7 @@ impl DualActiveSet {
             self.normal(problem, id);
             let (norm, length) = self.orthogonalize(self.active.len());
             if norm > DEPENDENT * length {
-                self.push(id, norm, 0.0);
+                self.push(id, norm, 0.0)?;
             }
         }
         self.resolve(problem);
@@ -380,7 +385,7 @@ impl DualActiveSet {
                 }
                 multiplier += t;
                 if full <= partial {
-                    self.push(id, norm, multiplier);
+                    self.push(id, norm, multiplier)?;
                     self.resolve(problem);
                     for s in 0..self.active.len() {
                         if self.active[s] >= m {
@@ -389,7 +394,10 @@ impl DualActiveSet {
                     }
                     break;
                 }
-                let slot = leaving.expect("a partial step has a leaving constraint");
+                // A step that is neither full nor partial: `full` is NaN (the data overflowed).
+                let Some(slot) = leaving else {
+                    return Err(QpFailure::NumericalError);
+                };
                 self.lam[slot] = 0.0;
                 self.drop_slot(problem, slot)?;
                 self.update_x();

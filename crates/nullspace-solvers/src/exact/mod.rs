@@ -22,6 +22,7 @@
 //! below; the step's status is then [`SolveStatus::AlmostSolved`]. A hard level 1
 //! (`QpSettings::hard`) whose optimum leaves a residual is [`QpFailure::PrimalInfeasible`].
 
+mod clarabel;
 mod stage;
 
 use nalgebra::DVector;
@@ -31,6 +32,7 @@ use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::report::{LevelReport, LevelReports, LevelStatus};
 use crate::{QpFailure, QpSettings, SolveReport, SolveStatus, SolverError, VelocityProblem};
 
+pub(crate) use clarabel::ExactClarabel;
 pub(crate) use stage::STAGE_TOLERANCE;
 use stage::{Held, Objective, Stage, StageEnd};
 
@@ -97,7 +99,7 @@ impl ExactLevels {
                 self.targets[r] = value;
                 self.held[r] = true;
             }
-            if k == 0 && settings.hard && !self.level_exact(problem, rows) {
+            if k == 0 && settings.hard && !level_met(problem, &self.x, 0) {
                 return Err(SolverError::QpFailed {
                     status: QpFailure::PrimalInfeasible,
                     iterations,
@@ -221,14 +223,16 @@ impl ExactLevels {
     }
 
     /// Whether the rows `rows` hold exactly at `x` (to the stage tolerance).
-    fn level_exact(&self, problem: &VelocityProblem, rows: std::ops::Range<usize>) -> bool {
-        rows.into_iter().all(|r| {
-            let b = problem.task_velocity[r];
-            let spread: f64 = (0..problem.inputs())
-                .map(|j| (problem.jacobian[(r, j)] * self.x[j]).abs())
-                .sum();
-            (self.targets[r] - b).abs() <= STAGE_TOLERANCE * (1.0 + b.abs() + spread)
-        })
+    /// The report of `v`, another method's answer to every stage (all levels optimal).
+    pub(crate) fn report_of(
+        &mut self,
+        problem: &VelocityProblem,
+        v: &DVector<f64>,
+        closed: Option<SolveReport>,
+        iterations: u32,
+    ) -> SolveReport {
+        let statuses = [LevelStatus::Optimal; crate::MAX_LEVELS];
+        self.report(problem, v, closed, &statuses, iterations, true)
     }
 
     fn report(
@@ -257,6 +261,8 @@ impl ExactLevels {
                 .and_then(|c| c.levels.get(k).map(|l| l.projected_min_singular_value))
                 .unwrap_or(f64::NAN);
             level.status = status;
+            // What the level's optimum leaves of `J v = b`: the slack of the penalised form.
+            level.slack_norm = residual;
             all_optimal &= status == LevelStatus::Optimal;
             levels.push(level);
         }
@@ -277,7 +283,7 @@ impl ExactLevels {
             damping: 0.0,
             min_eigenvalue: closed.map_or(f64::NAN, |c| c.min_eigenvalue),
             residual_norm: self.residual.norm(),
-            slack_norm: 0.0,
+            slack_norm: self.residual.norm(),
             bound_violations: bound_count,
             worst_bound_violation: worst_bound,
             row_violations: row_count,
@@ -285,4 +291,17 @@ impl ExactLevels {
             levels,
         }
     }
+}
+
+/// Whether `v` meets level `k` exactly: every row's residual within [`STAGE_TOLERANCE`] of
+/// the row's own scale, `1 + |b| + sum_j |J_rj v_j|`.
+pub(crate) fn level_met(problem: &VelocityProblem, v: &[f64], k: usize) -> bool {
+    problem.level_rows(k).all(|r| {
+        let b = problem.task_velocity[r];
+        let (value, spread) = (0..problem.inputs()).fold((0.0, 0.0), |(sum, spread), j| {
+            let term = problem.jacobian[(r, j)] * v[j];
+            (sum + term, spread + term.abs())
+        });
+        (value - b).abs() <= STAGE_TOLERANCE * (1.0 + b.abs() + spread)
+    })
 }
