@@ -448,3 +448,86 @@ fn answers_do_not_depend_on_history() {
         );
     }
 }
+
+/// The downstream case of the issue that asked for exact levels: Clarabel on the weaving target
+/// of `robots/mobile-ur5/limits.toml` at level 1 and a posture at level 2, 1,000 steps. It
+/// answered `AlmostSolved` on 459 steps and those answers were used (469 commands off the active
+/// set's by up to 2.99, the posture error ending at 1.70 rad against 0.50). Now every step of
+/// both solvers has every level at its optimum and the same command to Clarabel's accuracy
+/// (2.0e-5 of the command's size measured, 1e-4 allowed), and the runs end 6e-5 apart.
+#[test]
+fn clarabel_and_the_active_set_agree_on_a_stack_at_its_limits() {
+    let text = r#"
+duration = 50
+period = 0.05
+plant = "exact"
+solver = "qp"
+
+[[tasks]]
+name = "target"
+kind = "position"
+priority = 1
+gains = [0.85]
+trajectory = { x = "0.6369 + 0.8*t", y = "0.1092 + 0.5*sin(0.8*t)", z = "0.8319 - 0.35*sin(0.5*t)" }
+
+[[tasks]]
+name = "posture"
+kind = "posture"
+priority = 2
+gains = [0.5]
+targets = { shoulder_lift_joint = "-pi/2", elbow_joint = "pi/2", wrist_1_joint = "-pi/2", wrist_2_joint = "-pi/2" }
+
+[initial]
+q = [0, 0, 0, "pi", "-pi/2", "pi/2", "-pi/2", "-pi/2", 0]
+"#;
+    let mut finals = Vec::new();
+    for method in ["active-set", "clarabel"] {
+        let sets = [format!("qp.method=\"{method}\"")];
+        let (_dir, scenario) = scenario("mobile-ur5", text, &sets);
+        let (settings, damping) = (scenario.spec.qp, scenario.spec.pseudo_inverse);
+        let other = if method == "clarabel" {
+            nullspace_solvers::QpMethod::ActiveSet
+        } else {
+            nullspace_solvers::QpMethod::Clarabel
+        };
+        let mut other_solver = other.solver(settings, damping);
+        let (mut limited, mut unsolved, mut worst) = (0, 0, 0.0_f64);
+        let log = scenario
+            .simulation()
+            .unwrap()
+            .run_inspecting(|_, controller| {
+                let report = controller.last_report();
+                if report.closed_form {
+                    return;
+                }
+                limited += 1;
+                if report
+                    .levels
+                    .iter()
+                    .any(|l| l.status != LevelStatus::Optimal)
+                {
+                    unsolved += 1;
+                }
+                let mut v = DVector::zeros(controller.problem().inputs());
+                other_solver.solve(controller.problem(), &mut v).unwrap();
+                let scale = 1.0 + controller.command().amax();
+                worst = worst.max((&v - controller.command()).amax() / scale);
+            })
+            .unwrap();
+        println!(
+            "{method}: {limited} steps with a limit active, {unsolved} with a level unsolved, worst relative difference to the other solver {worst:.2e}"
+        );
+        assert!(limited >= 100, "{method}: only {limited} steps at a limit");
+        assert_eq!(unsolved, 0, "{method}");
+        assert!(worst <= 1e-4, "{method}: {worst:.2e}");
+        let nq = log.coordinate_names.len();
+        finals.push(log.q[log.q.len() - nq..].to_vec());
+    }
+    let apart = finals[0]
+        .iter()
+        .zip(&finals[1])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("final states {apart:.2e} apart");
+    assert!(apart <= 1e-3, "the runs end {apart:.2e} apart");
+}
