@@ -201,7 +201,7 @@ proptest! {
             }
             (entries, targets)
         };
-        let tolerance = if use_qp { 2e-5 } else { 1e-9 };
+        let tolerance = if use_qp { 1e-8 } else { 1e-9 };
         // The levels above alone: where they are feasible, every stack below must leave them so.
         let (entries, targets) = stack(None, false);
         let Some((reference, true)) = achieved(model.clone(), entries, &targets, q, solver(), &[0]) else {

@@ -10,7 +10,7 @@
 //! M^(1/2) v0` for the last stage; `E v = f` are the rows of the levels above held at what they
 //! reached. `A` may be rank deficient (a level's objective is only semidefinite in `v`), which
 //! the method handles as it is: each step is the minimum-norm least-squares step in the null
-//! space of the equalities and the working set, by one-sided Jacobi, and a direction whose
+//! space of the equalities and the working set, by Gram-Schmidt with column pivoting, and a direction whose
 //! singular value is below [`RANK_TOLERANCE`](crate::hierarchy::RANK_TOLERANCE) times `|A|_F`
 //! is numerically absent, as in the closed form.
 //!

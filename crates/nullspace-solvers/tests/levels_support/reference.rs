@@ -2,8 +2,9 @@
 //! code: per level one Clarabel QP in `v` alone (objective `1/2 |W^(1/2) (J_k v - b_k)|^2`,
 //! the levels above as equalities on what this reference reached for them, the limits), then
 //! `1/2 (v - v0)^T M (v - v0)` with every level held. Dense, slow and obviously correct; it
-//! shares nothing with the solvers under test but Clarabel, which they use differently (slack
-//! variables and penalties, or not at all).
+//! shares no code with the solvers under test. The active set uses no Clarabel at all; the
+//! Clarabel QP's exact stages use the same method (its own matrices, warm-started solvers and
+//! certificate), so for them the test checks the assembly, not the method.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
