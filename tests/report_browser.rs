@@ -11,13 +11,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use support::{ROOT, nullspace};
-const FIGURES: [&str; 8] = [
+const FIGURES: [&str; 9] = [
     "strobe_top",
     "strobe_3d",
     "tracking_errors",
     "platform_commands",
     "joint_rates",
     "joint_positions",
+    "accelerations",
     "manipulability_clearance",
     "solve_time",
 ];

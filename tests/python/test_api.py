@@ -97,6 +97,11 @@ def test_run_equals_the_command_line(scenario: str, sets: list[str], cli: Path,
         assert key in summary and key in expected
         summary.pop(key), expected.pop(key)
     assert summary == expected
+    # The smoothness of the commands (docs/motion.md) is part of the summary.
+    smoothness = summary["smoothness"]
+    assert isinstance(smoothness["worst"]["reversals"], int)
+    assert set(smoothness["inputs"]) == {
+        name[2:] for name in result.trajectory if name.startswith("v.")}
 
     lines = (out / "trajectory.csv").read_text().splitlines()
     header = lines[0].split(",")

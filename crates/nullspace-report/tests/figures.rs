@@ -154,6 +154,7 @@ fn joint_figures_are_grids_in_the_joints_units() {
             "platform_commands",
             "joint_rates",
             "joint_positions",
+            "accelerations",
             "manipulability_clearance",
             "solve_time"
         ]
@@ -186,6 +187,40 @@ fn joint_figures_are_grids_in_the_joints_units() {
     for title in ["vx [m/s]", "vy [m/s]", "w [rad/s]"] {
         assert!(commands.contains(&title.to_string()), "{commands:?}");
     }
+}
+
+#[test]
+fn the_acceleration_figure_marks_reversals_on_every_input() {
+    let robot = tiago_like();
+    let mut log = log_of(&robot, 0.0);
+    // arm_1_joint (input 4) flips between 90% of its opposite limits on rows 10-19.
+    let limit = robot.limits().velocity[4];
+    let nv = robot.nv();
+    for k in 10..20 {
+        log.v[k * nv + 4] = if k % 2 == 0 {
+            0.9 * limit
+        } else {
+            -0.9 * limit
+        };
+    }
+    let figures = figures(&robot, std::slice::from_ref(&log));
+    let accelerations = figures.iter().find(|f| f.name == "accelerations").unwrap();
+    let text = texts(&accelerations.svg);
+    // Every input has its plot in its own unit, the base first.
+    for title in [
+        "vx [m/s^2]",
+        "w [rad/s^2]",
+        "torso_lift_joint [m/s^2]",
+        "arm_7_joint [rad/s^2]",
+    ] {
+        assert!(text.contains(&title.to_string()), "{title}: {text:?}");
+    }
+    // Rows 10-19 reverse nine times among themselves.
+    assert!(
+        text.iter().any(|t| t == "no limit, 9 reversals"),
+        "{text:?}"
+    );
+    assert!(text.contains(&"reversal".to_string()));
 }
 
 #[test]

@@ -188,6 +188,30 @@ pub const COLUMNS: &[Column] = &[
         timing: false,
     },
     Column {
+        name: "reversals",
+        header: "reversals",
+        value: |s| Some(s.metrics.smoothness.worst.reversals as f64),
+        timing: false,
+    },
+    Column {
+        name: "oscillations",
+        header: "oscillations",
+        value: |s| Some(s.metrics.smoothness.worst.oscillations as f64),
+        timing: false,
+    },
+    Column {
+        name: "max_acceleration",
+        header: "acceleration max",
+        value: |s| Some(s.metrics.smoothness.worst.max_acceleration.value),
+        timing: false,
+    },
+    Column {
+        name: "rms_jerk",
+        header: "jerk rms",
+        value: |s| Some(s.metrics.smoothness.worst.rms_jerk.value),
+        timing: false,
+    },
+    Column {
         name: "closed_form_share",
         header: "closed form",
         value: |s| Some(s.metrics.closed_form_share),

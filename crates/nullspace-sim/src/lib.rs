@@ -19,6 +19,7 @@ mod metrics;
 mod norm;
 mod plant;
 mod simulation;
+mod smoothness;
 mod target_frame;
 mod trajectory;
 mod units;
@@ -34,6 +35,10 @@ pub use metrics::{
 pub use norm::{euclidean_norm, root_mean_square};
 pub use plant::{Actuator, Plant, PlantKind};
 pub use simulation::{CLEARANCE_HORIZON, DEFAULT_MAX_STEPS, MAX_LOG_BYTES, Simulation, step_count};
+pub use smoothness::{
+    InputSmoothness, OSCILLATION_SHARE, REVERSAL_SHARE, RunSmoothness, Smoothness, Worst,
+    command_scale, reversal_steps,
+};
 pub use target_frame::TargetFrame;
 pub use trajectory::{ExpressionTrajectory, Trajectory, Waypoint, WaypointTrajectory};
 pub use units::{task_axis_unit, task_error_unit};

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 pub use crate::acceleration::AccelerationStats;
 use crate::acceleration::acceleration_stats;
-use crate::{Faults, SimulationLog, euclidean_norm, root_mean_square};
+use crate::{Faults, SimulationLog, Smoothness, euclidean_norm, root_mean_square};
 use nullspace_control::TaskKind;
 
 /// Tolerance below which an excursion past a limit is rounding, not a violation.
@@ -150,6 +150,8 @@ pub struct Metrics {
     /// when it declares no acceleration limits).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub acceleration: Option<BTreeMap<String, AccelerationStats>>,
+    /// How smooth the commands were: accelerations, jerk, reversals, oscillations.
+    pub smoothness: Smoothness,
 }
 
 /// The wheel speeds a run commanded.
@@ -273,6 +275,7 @@ impl Metrics {
                 .map(|settings| fault_stats(log, settings)),
             wheel_speed: wheel_speed_stats(log),
             acceleration: acceleration_stats(log),
+            smoothness: Smoothness::from_log(log, limits.velocity.as_slice()),
             tasks: (!log.tasks.is_empty()).then(|| {
                 log.tasks
                     .iter()

@@ -111,6 +111,31 @@ const ROWS: &[Row] = &[
         value: |s| Cell::Real(Some(s.metrics.limits.max_velocity_violation)),
     },
     Row {
+        label: "command reversals",
+        unit: "steps",
+        value: |s| Cell::Count(s.metrics.smoothness.worst.reversals),
+    },
+    Row {
+        label: "command oscillations",
+        unit: "steps",
+        value: |s| Cell::Count(s.metrics.smoothness.worst.oscillations),
+    },
+    Row {
+        label: "acceleration max (worst input)",
+        unit: "m/s^2 or rad/s^2",
+        value: |s| Cell::Real(Some(s.metrics.smoothness.worst.max_acceleration.value)),
+    },
+    Row {
+        label: "acceleration max over its limit",
+        unit: "",
+        value: |s| Cell::Real(s.metrics.smoothness.worst.max_acceleration_share),
+    },
+    Row {
+        label: "jerk rms (worst input)",
+        unit: "m/s^3 or rad/s^3",
+        value: |s| Cell::Real(Some(s.metrics.smoothness.worst.rms_jerk.value)),
+    },
+    Row {
         label: "manipulability min",
         unit: "",
         value: |s| Cell::Real(Some(s.metrics.manipulability.min)),
@@ -190,9 +215,12 @@ fn filled_rows(summaries: &[(String, &Summary)]) -> Vec<Filled> {
             cells: summaries.iter().map(|(_, s)| (row.value)(s)).collect(),
         })
         .collect();
-    // Self-collision is new and rare: its row only when a run has self-collision pairs.
+    // Self-collision and acceleration limits are rare: their rows only when a run has them.
     rows.retain(|r| {
-        r.label != "self clearance min" || r.cells.iter().any(|c| !matches!(c, Cell::Real(None)))
+        !matches!(
+            r.label.as_str(),
+            "self clearance min" | "acceleration max over its limit"
+        ) || r.cells.iter().any(|c| !matches!(c, Cell::Real(None)))
     });
     let Some((_, first)) = summaries.first() else {
         return rows;

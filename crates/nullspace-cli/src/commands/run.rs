@@ -309,6 +309,7 @@ pub fn human_summary(s: &Summary) -> String {
             .collect();
         out += &format!("  acceleration     max {}\n", parts.join(", "));
     }
+    out += &smoothness_line(&m.smoothness.worst);
     out += &format!(
         "  manipulability   min {}   mean {}\n",
         Fixed(m.manipulability.min, 5),
@@ -352,6 +353,45 @@ pub fn human_summary(s: &Summary) -> String {
             "  MOTION           the robot never moved: every coordinate kept its initial value\n";
     }
     out
+}
+
+/// The printed summary's smoothness line (docs/motion.md): counts with the input that has
+/// most, then the worst input's acceleration, RMS jerk and roughness.
+fn smoothness_line(w: &nullspace_sim::RunSmoothness) -> String {
+    let count = |n: usize, what: &str, most: &Option<(String, usize)>| match most {
+        Some((input, k)) if n > *k => format!("{n} {what} ({input} {k})"),
+        Some((input, _)) => format!("{n} {what} ({input})"),
+        None => format!("{n} {what}"),
+    };
+    let named =
+        |figure: &nullspace_sim::Worst, unit: &dyn Fn(&str) -> String, digits: usize| match &figure
+            .input
+        {
+            Some(input) => format!("{} {} ({input})", Fixed(figure.value, digits), unit(input)),
+            None => "-".to_string(),
+        };
+    let acceleration = named(
+        &w.max_acceleration,
+        &|input| input_rate_unit(input).to_string(),
+        3,
+    );
+    let share = w.max_acceleration_share.map_or(String::new(), |s| {
+        format!(", {:.0}% of its limit at most", 100.0 * s)
+    });
+    let jerk = named(
+        &w.rms_jerk,
+        &|input| input_rate_unit(input).replace("s^2", "s^3"),
+        1,
+    );
+    let roughness = match &w.roughness.input {
+        Some(input) => format!("{} ({input})", Fixed(w.roughness.value, 3)),
+        None => "-".to_string(),
+    };
+    format!(
+        "  smoothness       {}, {}, acceleration max {acceleration}{share}, jerk rms max {jerk}, roughness max {roughness}\n",
+        count(w.reversals, "reversals", &w.most_reversals),
+        count(w.oscillations, "oscillations", &w.most_oscillations),
+    )
 }
 
 /// The unit of an input's acceleration: the base's turn rate `w` in rad/s^2, its speeds

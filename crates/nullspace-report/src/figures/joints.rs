@@ -113,7 +113,7 @@ fn short(v: f64) -> String {
 
 /// The grey line under a plot's title: its limits (those off the plot's scale said so), and
 /// how many samples lie beyond them.
-fn limit_note(lower: f64, upper: f64, shown: [bool; 2], beyond: usize) -> String {
+pub(super) fn limit_note(lower: f64, upper: f64, shown: [bool; 2], beyond: usize) -> String {
     // A bound too far out to draw is still a limit once samples lie beyond it.
     let usable = |b: f64| b.is_finite() && (b.abs() < UNLIMITED || beyond > 0);
     let said = |v: f64, show: bool| {

@@ -1,5 +1,6 @@
 //! The figures of a run or a comparison, built from logs: what to plot, not how.
 
+mod accelerations;
 mod joints;
 mod strobe;
 
@@ -109,6 +110,7 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
     // 3. Platform commands (Fig. 4), 4. arm joint rates (Fig. 5) and positions, with their
     // limits: one plot per joint.
     figures.extend(joints::joint_figures(input));
+    figures.push(accelerations::acceleration_figure(input));
 
     // 5. Manipulability, clearance and solve time.
     let mut manipulability = Plot2d {
