@@ -1,6 +1,7 @@
 //! The smoothness figures of `summary.json` recomputed from `trajectory.csv` by the
 //! definitions of docs/motion.md, on a run whose QP commands chatter (omni-panda's pose task
-//! near a singularity) and on one that is smooth (AKASHA's experiment 1, closed form).
+//! near a singularity with the undamped, penalised levels) and on smooth ones (the same with
+//! the default exact levels, which damp as the closed form does; AKASHA's experiment 1).
 
 mod support;
 
@@ -11,10 +12,10 @@ use serde_json::Value;
 use support::nullspace;
 
 /// `summary.json` and the commands of each input (by name) of a run of `scenario`.
-fn run(scenario: &str, solver: &str) -> (Value, Vec<(String, Vec<f64>)>, f64) {
+fn run(scenario: &str, solver: &str, sets: &[&str]) -> (Value, Vec<(String, Vec<f64>)>, f64) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let args = [
+    let mut args = vec![
         "run",
         scenario,
         "--solver",
@@ -23,6 +24,9 @@ fn run(scenario: &str, solver: &str) -> (Value, Vec<(String, Vec<f64>)>, f64) {
         "--out",
         out.to_str().unwrap(),
     ];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
     let printed = nullspace(&args);
     assert!(printed.contains("  smoothness       "), "{printed}");
     let summary: Value =
@@ -96,21 +100,22 @@ fn check(summary: &Value, inputs: &[(String, Vec<f64>)], period: f64) -> (usize,
 
 #[test]
 fn chattering_commands_are_counted_as_documented() {
-    let (summary, inputs, period) = run("robots/omni-panda/pose.toml", "qp");
+    let penalised = ["qp.formulation=\"penalised\""];
+    let (summary, inputs, period) = run("robots/omni-panda/pose.toml", "qp", &penalised);
     let (reversals, oscillations) = check(&summary, &inputs, period);
-    // The defect this measure was made to show: hundreds of flips near the singularity.
-    assert!(reversals > 100, "{reversals}");
-    assert!(oscillations > 100, "{oscillations}");
+    // The defect this measure was made to show: hundreds of flips near the singularity (562
+    // and 639, panda_joint4 89 times, as an independent count found).
+    assert_eq!((reversals, oscillations), (562, 639));
     let most = &summary["smoothness"]["worst"]["most_reversals"];
-    assert!(
-        most[0].is_string() && most[1].as_u64().unwrap() > 10,
-        "{most}"
-    );
+    assert_eq!(most, &serde_json::json!(["panda_joint4", 89]));
+    // The exact levels damp the singular level: not one flip.
+    let (summary, inputs, period) = run("robots/omni-panda/pose.toml", "qp", &[]);
+    assert_eq!(check(&summary, &inputs, period), (0, 0));
 }
 
 #[test]
 fn smooth_commands_have_no_reversal() {
-    let (summary, inputs, period) = run("robots/akasha/experiment1.toml", "pseudo-inverse");
+    let (summary, inputs, period) = run("robots/akasha/experiment1.toml", "pseudo-inverse", &[]);
     assert_eq!(check(&summary, &inputs, period), (0, 0));
     let roughness = summary["smoothness"]["worst"]["roughness"]["value"]
         .as_f64()

@@ -2,6 +2,7 @@
 //! exact optimum (against the exact lexicographic reference of the solver tests), no level
 //! dropped, and the same command whatever the controller's history.
 
+mod robot_stacks;
 mod support;
 
 #[path = "../crates/nullspace-solvers/tests/levels_support/reference.rs"]
@@ -13,6 +14,7 @@ use nalgebra::DVector;
 use nullspace_cli::scenario::Scenario;
 use nullspace_kinematics::KinematicModel;
 use nullspace_solvers::{LevelStatus, SolveReport, VelocityProblem};
+use robot_stacks::{Rng, scenario_per_step, stacks, targets};
 use support::ROOT;
 
 /// Loads a scenario written in `text` (its `robot` relative to `robots/<robot>/`).
@@ -117,160 +119,6 @@ q = [-0.456, -0.278, 0.248, -2.888, -1.762, -2.885, -3.071, 2.89, 3.746, -1.402]
     );
 }
 
-/// SplitMix64, for reproducible states.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// Stacks of two and three levels on AKASHA, the omnidirectional Panda and the two-armed
-/// Panda: positions, orientations, poses, relative poses, headings and postures, with their
-/// gains, weights and input weights drawn per stack.
-fn stacks(rng: &mut Rng) -> Vec<(&'static str, String)> {
-    let mut out = Vec::new();
-    for _ in 0..4 {
-        let g = |rng: &mut Rng| format!("{:.3}", rng.uniform(0.2, 0.95));
-        let w = |rng: &mut Rng| format!("{:.3}", rng.uniform(0.3, 3.0));
-        out.push((
-            "akasha",
-            format!(
-                r#"
-[[tasks]]
-name = "tool"
-kind = "position"
-gains = [{}]
-[[tasks]]
-name = "heading"
-kind = "base_heading"
-priority = 2
-toward = "tool"
-gains = [{}]
-[[tasks]]
-name = "posture"
-kind = "posture"
-priority = 3
-gains = [{}]
-weight = {}
-targets = {{ q2 = 1.22, q3 = -1.05 }}
-[input_weights]
-u = {}
-q2 = {}
-"#,
-                g(rng),
-                g(rng),
-                g(rng),
-                w(rng),
-                w(rng),
-                w(rng)
-            ),
-        ));
-        out.push((
-            "omni-panda",
-            format!(
-                r#"
-[[tasks]]
-name = "flange"
-kind = "pose"
-gains = [{}]
-[[tasks]]
-name = "posture"
-kind = "posture"
-priority = 2
-gains = [{}]
-targets = {{ panda_joint1 = -2.04, panda_joint2 = -0.84, panda_joint4 = -2.02, panda_joint6 = 0.32 }}
-[[tasks]]
-name = "heading"
-kind = "base_heading"
-priority = 3
-gains = [{}]
-[input_weights]
-vx = {}
-panda_joint4 = {}
-"#,
-                g(rng),
-                g(rng),
-                g(rng),
-                w(rng),
-                w(rng)
-            ),
-        ));
-        out.push((
-            "dual-panda",
-            format!(
-                r#"
-[[tasks]]
-name = "grip"
-kind = "relative_pose"
-frame = "left_tcp"
-relative_to = "right_tcp"
-gains = [{}]
-[[tasks]]
-name = "box"
-kind = "position"
-frame = "left_tcp"
-priority = 2
-gains = [{}]
-weight = {}
-[[tasks]]
-name = "elbows"
-kind = "posture"
-priority = 3
-gains = [{}]
-targets = {{ left_joint4 = -1.973, right_joint4 = -1.973 }}
-"#,
-                g(rng),
-                g(rng),
-                w(rng),
-                g(rng)
-            ),
-        ));
-    }
-    out
-}
-
-/// Random targets of the stack's tasks at `q`: near the current pose or far from it, turned,
-/// moving or still (a target pair).
-fn targets(
-    rng: &mut Rng,
-    controller: &nullspace_control::TrackingController,
-) -> Vec<nullspace_objectives::tasks::TaskTarget> {
-    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-    (0..controller.task_count())
-        .map(|_| {
-            let reach = if rng.uniform(0.0, 1.0) < 0.3 {
-                3.0
-            } else {
-                0.6
-            };
-            let p = Vector3::new(
-                rng.uniform(-reach, reach),
-                rng.uniform(-reach, reach),
-                rng.uniform(0.2, 1.4),
-            );
-            let r = UnitQuaternion::from_euler_angles(
-                rng.uniform(-3.0, 3.0),
-                rng.uniform(-1.5, 1.5),
-                rng.uniform(-3.0, 3.0),
-            );
-            let now = Isometry3::from_parts(Translation3::from(p), r);
-            let step = Vector3::new(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), 0.0);
-            let next = Isometry3::from_parts(Translation3::from(p + step), r);
-            nullspace_objectives::tasks::TaskTarget { now, next }
-        })
-        .collect()
-}
-
 /// States of the three robots (480 here, 2,400 with `NULLSPACE_ROBOT_STATES=200`), each a step
 /// of a stack with random targets: the command of the default QP against the exact
 /// lexicographic reference on the step's own problem.
@@ -325,7 +173,8 @@ fn every_level_of_robot_stacks_is_at_its_exact_optimum() {
                 failures.push(format!("{robot}: a level unsolved at q = {q:?}"));
                 continue;
             }
-            let Some(reference) = reference::exact_reference(&problem) else {
+            let damping: Vec<f64> = report.levels.iter().map(|l| l.damping).collect();
+            let Some(reference) = reference::damped_reference(&problem, &damping) else {
                 no_reference += 1;
                 continue;
             };
@@ -381,33 +230,6 @@ fn every_level_of_robot_stacks_is_at_its_exact_optimum() {
         "{compared} of {active} compared"
     );
     assert!(equal * 100 >= compared * 99, "{equal} of {compared} equal");
-}
-
-/// A scenario for a controller driven by the test (targets with each step).
-fn scenario_per_step(robot: &str, text: &str) -> (tempfile::TempDir, Scenario) {
-    let dir = tempfile::tempdir().unwrap();
-    let manifest: PathBuf = Path::new(ROOT)
-        .join("robots")
-        .join(robot)
-        .join("robot.toml");
-    let file = dir.path().join("stack.toml");
-    std::fs::write(
-        &file,
-        format!("robot = {:?}\n{text}", manifest.display().to_string()),
-    )
-    .unwrap();
-    let spec_text = std::fs::read_to_string(&file).unwrap();
-    let table: toml::Table = toml::from_str(&spec_text).unwrap();
-    let spec = nullspace_cli::scenario::spec_from_value(&file, toml::Value::Table(table)).unwrap();
-    let loaded = nullspace_kinematics::load_robot(&manifest, None, None).unwrap();
-    let scenario = Scenario::from_parts(
-        &file,
-        spec,
-        std::sync::Arc::new(loaded),
-        nullspace_cli::scenario::Targets::PerStep,
-    )
-    .unwrap();
-    (dir, scenario)
 }
 
 /// Every step of the shipped stacks, replayed on a fresh solver: the same problem gives the

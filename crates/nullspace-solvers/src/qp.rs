@@ -209,7 +209,14 @@ pub(crate) fn fast_path(
         Err(invalid) => return Err(invalid),
     };
     let satisfied = closed.bound_violations == 0 && closed.row_violations == 0;
-    if settings.fast_path && satisfied && closed.status == SolveStatus::Solved {
+    // The exact levels damp a level as the closed form does, so a damped closed form that
+    // breaks nothing is their optimum too; the penalised levels do not damp.
+    let optimal = match closed.status {
+        SolveStatus::Solved => true,
+        SolveStatus::Damped => settings.formulation == QpFormulation::Exact,
+        SolveStatus::AlmostSolved => false,
+    };
+    if settings.fast_path && satisfied && optimal {
         Ok(FastPath::Answer(closed))
     } else {
         Ok(FastPath::Candidate(Some(closed)))
@@ -521,7 +528,9 @@ impl RedundancySolver for ClarabelQp {
             FastPath::Candidate(closed) => closed,
         };
         if self.settings.formulation == QpFormulation::Exact {
-            let solved = self.exact_clarabel.solve(&self.settings, problem, v)?;
+            let solved = self
+                .exact_clarabel
+                .solve(&self.settings, problem, v, closed.as_ref())?;
             // A hard level 1 is decided at the stage tolerance, finer than Clarabel's.
             let hard_met = !self.settings.hard || crate::exact::level_met(problem, v.as_slice(), 0);
             if solved && hard_met {

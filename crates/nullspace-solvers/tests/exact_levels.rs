@@ -8,11 +8,11 @@ mod levels_support;
 
 use nalgebra::DVector;
 use nullspace_solvers::{
-    ActiveSetQp, ClarabelQp, LevelStatus, QpSettings, RedundancySolver, SolverError,
+    ActiveSetQp, ClarabelQp, LevelStatus, PseudoInverse, QpSettings, RedundancySolver, SolverError,
     VelocityProblem,
 };
 
-use levels_support::reference::exact_reference;
+use levels_support::reference::damped_reference;
 use levels_support::{Rng, Verdict, lexicographic, random_problem};
 
 /// The comparison tolerance of a level's residual, relative to `1 + |b_k|`: the reference is
@@ -73,7 +73,12 @@ fn run_with(
         let p: VelocityProblem = random_problem(&mut rng);
         let mut v = DVector::zeros(p.inputs());
         let outcome = solver(settings).solve(&p, &mut v);
-        let reference = exact_reference(&p);
+        // A level near a singularity is damped as the closed form damps it (the report says
+        // by how much): the reference's stage carries the same term.
+        let damping: Vec<f64> = outcome
+            .as_ref()
+            .map_or(Vec::new(), |r| r.levels.iter().map(|l| l.damping).collect());
+        let reference = damped_reference(&p, &damping);
         let report = match outcome {
             Ok(report) => report,
             Err(SolverError::QpFailed { .. }) => {
@@ -189,4 +194,70 @@ fn clarabels_exact_levels_are_at_least_as_good_as_the_exact_reference() {
 #[ignore = "20,000 hierarchies against the reference: run in release (.ci/run)"]
 fn every_level_of_20000_hierarchies_at_least_as_good_as_the_exact_reference() {
     holds(&run(0x2000_0000, 20_000), 20_000);
+}
+
+/// A level near a singularity with no limit active: the QP's answer is the damped closed form,
+/// bit for bit through the fast path, and to rounding from the exact stages themselves (fast
+/// path off), for one level and for a damped level below another, with both methods.
+#[test]
+fn damped_levels_without_active_limits_are_the_damped_closed_form() {
+    let mut rng = Rng(0xda4_9ed);
+    let mut damped = 0;
+    for case in 0..200 {
+        let (m, n, levels): (usize, usize, &[usize]) = if case % 2 == 0 {
+            (3, 6, &[3])
+        } else {
+            (5, 7, &[3, 2])
+        };
+        let mut p = VelocityProblem::new(m, n);
+        for i in 0..m {
+            for j in 0..n {
+                p.jacobian[(i, j)] = rng.uniform(-1.0, 1.0);
+            }
+            p.task_velocity[i] = rng.uniform(-0.5, 0.5);
+        }
+        // The last row nearly a combination of the others: its singular value near 0.01,
+        // inside the damping band (epsilon 0.05).
+        let near = rng.uniform(0.002, 0.03);
+        for j in 0..n {
+            let combination = 0.6 * p.jacobian[(0, j)] - 0.8 * p.jacobian[(1, j)];
+            p.jacobian[(m - 1, j)] = combination + near * rng.uniform(-1.0, 1.0);
+        }
+        for j in 0..n {
+            p.preferred[j] = rng.uniform(-0.2, 0.2);
+            p.weights[j] = rng.uniform(0.5, 2.0);
+        }
+        p.set_levels(levels).unwrap();
+        let mut closed = DVector::zeros(n);
+        let report = PseudoInverse::default().solve(&p, &mut closed).unwrap();
+        if report.damping == 0.0 {
+            continue;
+        }
+        damped += 1;
+        // Bounds far from the damped answer: no limit active.
+        let reach = 10.0 * (1.0 + closed.amax());
+        p.lower.fill(-reach);
+        p.upper.fill(reach);
+        let solvers: [(&str, Box<dyn Fn(QpSettings) -> Box<dyn RedundancySolver>>); 2] = [
+            ("active set", Box::new(|s| Box::new(ActiveSetQp::new(s)))),
+            ("clarabel", Box::new(|s| Box::new(ClarabelQp::new(s)))),
+        ];
+        for (name, solver) in &solvers {
+            let mut v = DVector::zeros(n);
+            let fast = solver(QpSettings::default()).solve(&p, &mut v).unwrap();
+            assert!(fast.closed_form, "{name}, case {case}");
+            assert_eq!(v, closed, "{name}, case {case}: the fast path");
+            let staged = solver(QpSettings::default().with_fast_path(false))
+                .solve(&p, &mut v)
+                .unwrap();
+            assert!(!staged.closed_form && staged.damping > 0.0, "{name}");
+            let tolerance = if *name == "clarabel" { 1e-6 } else { 1e-9 };
+            let difference = (&v - &closed).amax();
+            assert!(
+                difference <= tolerance * (1.0 + closed.amax()),
+                "{name}, case {case}: the damped stages are {difference:.2e} from the closed form"
+            );
+        }
+    }
+    assert!(damped >= 100, "only {damped} damped cases");
 }

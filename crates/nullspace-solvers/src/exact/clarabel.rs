@@ -16,7 +16,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DVector;
 
 use crate::clarabel_glue::{clarabel_settings, push_input_columns, restart_clock};
-use crate::{QpFailure, QpSettings, SolverError, VelocityProblem};
+use crate::{QpFailure, QpSettings, SolveReport, SolverError, VelocityProblem};
 
 /// The shape a stage's solver was built for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -62,6 +62,7 @@ impl ExactClarabel {
         settings: &QpSettings,
         problem: &VelocityProblem,
         v: &mut DVector<f64>,
+        closed: Option<&SolveReport>,
     ) -> Result<bool, SolverError> {
         let count = problem.level_count();
         if self.solvers.len() < count + 1 {
@@ -81,7 +82,12 @@ impl ExactClarabel {
                 held,
                 last,
             };
-            self.write_data(settings, problem, k, shape);
+            let damping = if last {
+                0.0
+            } else {
+                super::level_damping(closed, k)
+            };
+            self.write_data(settings, problem, k, shape, damping);
             match self.solve_stage(settings, k, shape) {
                 Stage::Solved => v.copy_from_slice(&self.x),
                 Stage::Unsolved => return Ok(false),
@@ -149,6 +155,7 @@ impl ExactClarabel {
         problem: &VelocityProblem,
         k: usize,
         shape: StageShape,
+        damping: f64,
     ) {
         let n = shape.inputs;
         self.p_values.clear();
@@ -161,12 +168,17 @@ impl ExactClarabel {
         } else {
             let rows = problem.level_rows(k);
             let weighted = |r: usize, j: usize| problem.task_weights[r] * problem.jacobian[(r, j)];
+            // Near a singularity, + lambda^2 |v - v0|_M^2 as the closed form damps
+            // (`super::level_damping`).
+            let damped = |j: usize| damping * problem.weights[j];
             for j in 0..n {
                 for i in 0..=j {
+                    let diagonal = if i == j { damped(j) } else { 0.0 };
                     self.p_values.push(
                         rows.clone()
                             .map(|r| weighted(r, i) * problem.jacobian[(r, j)])
-                            .sum(),
+                            .sum::<f64>()
+                            + diagonal,
                     );
                 }
             }
@@ -175,7 +187,8 @@ impl ExactClarabel {
                     -rows
                         .clone()
                         .map(|r| weighted(r, j) * problem.task_velocity[r])
-                        .sum::<f64>(),
+                        .sum::<f64>()
+                        - damped(j) * problem.preferred[j],
                 );
             }
         }

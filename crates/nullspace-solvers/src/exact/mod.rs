@@ -76,13 +76,20 @@ impl ExactLevels {
                 rows: &self.held,
                 targets: &self.targets,
             };
-            let end = self.stage.solve(
-                problem,
-                Objective::Rows(rows.start, rows.end),
-                held,
-                &self.x,
-                settings.max_iter,
-            );
+            let damping = level_damping(closed.as_ref(), k);
+            let objective = if damping > 0.0 {
+                Objective::DampedRows {
+                    start: rows.start,
+                    end: rows.end,
+                    damping,
+                    reference: problem.preferred.as_slice(),
+                }
+            } else {
+                Objective::Rows(rows.start, rows.end)
+            };
+            let end = self
+                .stage
+                .solve(problem, objective, held, &self.x, settings.max_iter);
             iterations = iterations.saturating_add(self.stage.iterations);
             match end {
                 StageEnd::Overflow => {
@@ -252,6 +259,7 @@ impl ExactLevels {
         self.residual.gemv(1.0, &problem.jacobian, v, -1.0);
         let mut levels = LevelReports::default();
         let mut all_optimal = preferred_certified;
+        let mut damping: f64 = 0.0;
         for (k, &status) in statuses.iter().enumerate().take(problem.level_count()) {
             let rows = problem.level_rows(k);
             let residual = self.residual.rows(rows.start, rows.len()).norm();
@@ -261,6 +269,8 @@ impl ExactLevels {
                 .and_then(|c| c.levels.get(k).map(|l| l.projected_min_singular_value))
                 .unwrap_or(f64::NAN);
             level.status = status;
+            level.damping = level_damping(closed.as_ref(), k);
+            damping = damping.max(level.damping);
             // What the level's optimum leaves of `J v = b`: the slack of the penalised form.
             level.slack_norm = residual;
             all_optimal &= status == LevelStatus::Optimal;
@@ -273,14 +283,16 @@ impl ExactLevels {
         }
         let (row_count, worst_row) = row_violations(problem, v, &mut self.row_values);
         SolveReport {
-            status: if all_optimal {
-                SolveStatus::Solved
-            } else {
+            status: if !all_optimal {
                 SolveStatus::AlmostSolved
+            } else if damping > 0.0 {
+                SolveStatus::Damped
+            } else {
+                SolveStatus::Solved
             },
             iterations,
             closed_form: false,
-            damping: 0.0,
+            damping,
             min_eigenvalue: closed.map_or(f64::NAN, |c| c.min_eigenvalue),
             residual_norm: self.residual.norm(),
             slack_norm: self.residual.norm(),
@@ -291,6 +303,19 @@ impl ExactLevels {
             levels,
         }
     }
+}
+
+/// The damping `lambda^2` the closed form applied at level `k` (0 without a closed form): the
+/// exact stage of a level near a singularity carries the same, `+ lambda^2 |v - v0|_M^2`, so
+/// that its answer stays bounded and continuous. About `v0` at every level: with no limit
+/// active the levels above moved `v` from `v0` only M-orthogonally to this level's freedom, so
+/// the stage's minimiser is the damped closed form's, and the point is the same whatever path
+/// the stages above took.
+pub(crate) fn level_damping(closed: Option<&SolveReport>, k: usize) -> f64 {
+    closed
+        .and_then(|c| c.levels.get(k).map(|l| l.damping))
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .unwrap_or(0.0)
 }
 
 /// Whether `v` meets level `k` exactly: every row's residual within [`STAGE_TOLERANCE`] of

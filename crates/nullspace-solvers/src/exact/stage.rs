@@ -31,10 +31,20 @@ pub(crate) const STAGE_TOLERANCE: f64 = 1e-9;
 const DEPENDENT: f64 = 1e-10;
 
 /// The objective of a stage.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Objective {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Objective<'a> {
     /// The task rows `rows` of the problem, weighted: `A = W^(1/2) J_rows`, `c = W^(1/2) b_rows`.
     Rows(usize, usize),
+    /// The same rows damped as the closed form damps them near a singularity: `A` gains the
+    /// rows `lambda M^(1/2)` and `c` the rows `lambda M^(1/2) reference`, so the stage
+    /// minimises `|W^(1/2) (J v - b)|^2 + lambda^2 |v - reference|_M^2`.
+    DampedRows {
+        start: usize,
+        end: usize,
+        /// `lambda^2`.
+        damping: f64,
+        reference: &'a [f64],
+    },
     /// The input weights: `A = M^(1/2)`, `c = M^(1/2) v0`.
     Preferred,
 }
@@ -127,7 +137,8 @@ impl Stage {
         }
         (self.n, self.m, self.p) = (n, m, p);
         let ids = 2 * n + p;
-        let rows = m.max(n);
+        // A level's rows and, when damped, one row per input.
+        let rows = m + n;
         let normals = m + ids;
         self.a_t = vec![0.0; n * rows];
         self.c = vec![0.0; rows];
@@ -160,7 +171,7 @@ impl Stage {
     pub(crate) fn solve(
         &mut self,
         problem: &VelocityProblem,
-        objective: Objective,
+        objective: Objective<'_>,
         held: Held<'_>,
         start: &[f64],
         max_iter: u32,
@@ -169,6 +180,7 @@ impl Stage {
         let p = problem.constraint_bound.len();
         let ma = match objective {
             Objective::Rows(start, end) => end - start,
+            Objective::DampedRows { start, end, .. } => end - start + n,
             Objective::Preferred => n,
         };
         self.resize(n, problem.task_rows(), p);
@@ -227,17 +239,23 @@ impl Stage {
     }
 
     /// `A^T` (as columns) and `c` of `objective`, and `|A|_F`.
-    fn write_objective(&mut self, problem: &VelocityProblem, objective: Objective) {
+    fn write_objective(&mut self, problem: &VelocityProblem, objective: Objective<'_>) {
         let n = self.n;
         self.a_t.fill(0.0);
         match objective {
-            Objective::Rows(start, end) => {
-                for (col, r) in (start..end).enumerate() {
-                    let w = problem.task_weights[r].sqrt();
-                    for j in 0..n {
-                        self.a_t[col * n + j] = w * problem.jacobian[(r, j)];
-                    }
-                    self.c[col] = w * problem.task_velocity[r];
+            Objective::Rows(start, end) => self.write_rows(problem, start, end),
+            Objective::DampedRows {
+                start,
+                end,
+                damping,
+                reference,
+            } => {
+                self.write_rows(problem, start, end);
+                let first = end - start;
+                for j in 0..n {
+                    let w = (damping * problem.weights[j]).sqrt();
+                    self.a_t[(first + j) * n + j] = w;
+                    self.c[first + j] = w * reference[j];
                 }
             }
             Objective::Preferred => {
@@ -250,6 +268,18 @@ impl Stage {
         }
         let used = &self.a_t[..n * self.ma];
         self.a_norm = dot(used, used).sqrt();
+    }
+
+    /// The weighted task rows `start..end` as the objective's first columns.
+    fn write_rows(&mut self, problem: &VelocityProblem, start: usize, end: usize) {
+        let n = self.n;
+        for (col, r) in (start..end).enumerate() {
+            let w = problem.task_weights[r].sqrt();
+            for j in 0..n {
+                self.a_t[col * n + j] = w * problem.jacobian[(r, j)];
+            }
+            self.c[col] = w * problem.task_velocity[r];
+        }
     }
 
     /// Value `a^T x`, bound and scale `1 + |bound| + sum |a_j x_j|` of inequality `id`.

@@ -16,18 +16,32 @@ use nullspace_solvers::VelocityProblem;
 /// The reference's answer, or `None` when Clarabel could not solve a stage to its tolerance
 /// (infeasible limits, or a degenerate stage).
 pub fn exact_reference(p: &VelocityProblem) -> Option<DVector<f64>> {
+    damped_reference(p, &[])
+}
+
+/// The reference with level `k` damped by `damping[k]` (`lambda^2`; missing: 0): its stage
+/// minimises `|W^(1/2) (J_k v - b_k)|^2 + lambda^2 |v - v0|_M^2`, which is what the closed
+/// form's damped correction of that level minimises when no limit binds.
+pub fn damped_reference(p: &VelocityProblem, damping: &[f64]) -> Option<DVector<f64>> {
     let n = p.inputs();
     let mut held: Vec<(usize, f64)> = Vec::new();
     for k in 0..p.level_count() {
         let rows = p.level_rows(k);
-        let mut a = DMatrix::zeros(rows.len(), n);
-        let mut c = DVector::zeros(rows.len());
+        let lambda2 = damping.get(k).copied().unwrap_or(0.0);
+        let extra = if lambda2 > 0.0 { n } else { 0 };
+        let mut a = DMatrix::zeros(rows.len() + extra, n);
+        let mut c = DVector::zeros(rows.len() + extra);
         for (i, r) in rows.clone().enumerate() {
             let w = p.task_weights[r].sqrt();
             for j in 0..n {
                 a[(i, j)] = w * p.jacobian[(r, j)];
             }
             c[i] = w * p.task_velocity[r];
+        }
+        for j in 0..extra {
+            let w = (lambda2 * p.weights[j]).sqrt();
+            a[(rows.len() + j, j)] = w;
+            c[rows.len() + j] = w * p.preferred[j];
         }
         let x = stage(p, &a, &c, &held)?;
         for r in rows {
