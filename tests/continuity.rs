@@ -10,7 +10,6 @@ mod robot_stacks;
 mod support;
 
 use nullspace_control::TrackingController;
-use nullspace_kinematics::KinematicModel;
 use robot_stacks::{Rng, scenario_per_step, stacks, targets};
 
 /// The documented bounds on `|v(q + d) - v(q)|_inf / (|d|_inf (1 + |b|_inf))`, `b` the task

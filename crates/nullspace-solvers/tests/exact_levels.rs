@@ -238,11 +238,14 @@ fn damped_levels_without_active_limits_are_the_damped_closed_form() {
         let reach = 10.0 * (1.0 + closed.amax());
         p.lower.fill(-reach);
         p.upper.fill(reach);
-        let solvers: [(&str, Box<dyn Fn(QpSettings) -> Box<dyn RedundancySolver>>); 2] = [
-            ("active set", Box::new(|s| Box::new(ActiveSetQp::new(s)))),
-            ("clarabel", Box::new(|s| Box::new(ClarabelQp::new(s)))),
-        ];
-        for (name, solver) in &solvers {
+        for name in ["active set", "clarabel"] {
+            let solver = |s: QpSettings| -> Box<dyn RedundancySolver> {
+                if name == "clarabel" {
+                    Box::new(ClarabelQp::new(s))
+                } else {
+                    Box::new(ActiveSetQp::new(s))
+                }
+            };
             let mut v = DVector::zeros(n);
             let fast = solver(QpSettings::default()).solve(&p, &mut v).unwrap();
             assert!(fast.closed_form, "{name}, case {case}");
@@ -251,7 +254,7 @@ fn damped_levels_without_active_limits_are_the_damped_closed_form() {
                 .solve(&p, &mut v)
                 .unwrap();
             assert!(!staged.closed_form && staged.damping > 0.0, "{name}");
-            let tolerance = if *name == "clarabel" { 1e-6 } else { 1e-9 };
+            let tolerance = if name == "clarabel" { 1e-6 } else { 1e-9 };
             let difference = (&v - &closed).amax();
             assert!(
                 difference <= tolerance * (1.0 + closed.amax()),

@@ -252,10 +252,10 @@ impl Stage {
             } => {
                 self.write_rows(problem, start, end);
                 let first = end - start;
-                for j in 0..n {
-                    let w = (damping * problem.weights[j]).sqrt();
+                for (j, (&weight, &at)) in problem.weights.iter().zip(reference).enumerate() {
+                    let w = (damping * weight).sqrt();
                     self.a_t[(first + j) * n + j] = w;
-                    self.c[first + j] = w * reference[j];
+                    self.c[first + j] = w * at;
                 }
             }
             Objective::Preferred => {
