@@ -47,8 +47,8 @@ pub use limits::{
 };
 #[cfg(feature = "collision")]
 pub use objectives::{
-    BodyRepulsion, BodyRepulsionConfig, Distances, PlatformAvoidance, PlatformAvoidanceConfig,
-    SelfRepulsion, SelfRepulsionConfig,
+    BodyRepulsion, BodyRepulsionConfig, DEFAULT_SIDE_HYSTERESIS, Distances, PlatformAvoidance,
+    PlatformAvoidanceConfig, SelfRepulsion, SelfRepulsionConfig,
 };
 pub use objectives::{
     JointLimitAvoidance, JointLimitsConfig, ManipulabilityConfig, ManipulabilityGradient,

@@ -3,7 +3,9 @@
 mod support;
 
 use nullspace_kinematics::Robot;
-use nullspace_objectives::{CollisionModel, Distances, Obstacle, PlatformAvoidance};
+use nullspace_objectives::{
+    CollisionModel, DEFAULT_SIDE_HYSTERESIS, Distances, Obstacle, PlatformAvoidance,
+};
 use support::{AKASHA_URDF, akasha, collision_model, evaluate};
 
 #[test]
@@ -30,6 +32,57 @@ fn backs_off_and_turns_away_from_the_tool_side() {
     // Mirror image: turn left.
     let right = v0_with(Obstacle::vertical_cylinder("right", 0.8, -0.05, 0.1, 0.15));
     assert!(right[1] > 0.0);
+}
+
+/// An obstacle near the tool's line keeps the side it is passed on: with the platform wobbling
+/// 1 cm either side of the line the turn keeps its direction (it flipped at every step when the
+/// side was re-decided each step), and it changes once the obstacle lies beyond the band on the
+/// other side, once each way.
+#[test]
+fn an_obstacle_keeps_its_side_near_the_tools_line() {
+    let distances = Distances {
+        influence: 1.0,
+        safety: 0.05,
+    };
+    let robot = akasha();
+    let collision = collision_model(vec![Obstacle::vertical_cylinder("o", 0.8, 0.0, 0.1, 0.15)]);
+    let build = |hysteresis: f64| {
+        PlatformAvoidance::new(robot.as_ref(), &collision, distances, 0.5, 2.0)
+            .unwrap()
+            .with_side_hysteresis(hysteresis)
+            .unwrap()
+    };
+    // The tool is ahead of the base on its x axis: the base's y sets the obstacle's offset.
+    let turns = |objective: &mut PlatformAvoidance, ys: &[f64]| -> Vec<f64> {
+        ys.iter()
+            .map(|&y| {
+                let q = [0.0, y, 0.0, 0.0, 0.3, -0.3];
+                evaluate(objective, robot.as_ref(), &q, 3, Some(&collision))[1]
+            })
+            .collect()
+    };
+    let flips = |w: &[f64]| w.windows(2).filter(|p| p[0] * p[1] < 0.0).count();
+    let wobble: Vec<f64> = (0..20)
+        .map(|k| if k % 2 == 0 { 0.01 } else { -0.01 })
+        .collect();
+    assert_eq!(
+        flips(&turns(&mut build(DEFAULT_SIDE_HYSTERESIS), &wobble)),
+        0
+    );
+    assert_eq!(flips(&turns(&mut build(0.0), &wobble)), 19);
+    // Across and back: one flip each way, at 5 cm beyond the line.
+    let sweep: Vec<f64> = (-10..=10)
+        .chain((-10..10).rev())
+        .map(|i| -0.01 * i as f64)
+        .collect();
+    let mut objective = build(DEFAULT_SIDE_HYSTERESIS);
+    let w = turns(&mut objective, &sweep);
+    assert_eq!(flips(&w), 2, "{w:?}");
+    assert!(w.iter().all(|x| *x != 0.0));
+    let bad = PlatformAvoidance::new(robot.as_ref(), &collision, distances, 0.5, 2.0)
+        .unwrap()
+        .with_side_hysteresis(f64::NAN);
+    assert!(bad.is_err());
 }
 
 #[test]

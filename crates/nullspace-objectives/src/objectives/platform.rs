@@ -19,7 +19,9 @@ use crate::{CollisionModel, Objective, ObjectiveError, StepContext};
 /// ```
 ///
 /// summed over obstacles. `side` is +1 when the obstacle lies to the left of the tool point
-/// (seen along the platform's heading) and -1 when it lies to the right: the platform keeps the
+/// (seen along the platform's heading) and -1 when it lies to the right; an obstacle keeps its
+/// side until it lies more than `side_hysteresis` ([`DEFAULT_SIDE_HYSTERESIS`]) on the other
+/// side, so that the turn does not flip while the obstacle is near the tool's line: the platform keeps the
 /// tool between itself and the obstacle (it passes on the far side of the tool's path), so the
 /// arm reaches away from the obstacle, and a unicycle, which cannot side-step, turns early. The turn is strongest for obstacles
 /// ahead and fades for obstacles behind; everything fades to zero, with zero slope, at `d_i`.
@@ -28,6 +30,9 @@ pub struct PlatformAvoidance {
     distances: Distances,
     linear_gain: f64,
     angular_gain: f64,
+    side_hysteresis: f64,
+    /// The side each obstacle is passed on (+1 left of the tool, -1 right, 0 not yet seen).
+    sides: Vec<f64>,
 }
 
 impl PlatformAvoidance {
@@ -66,9 +71,45 @@ impl PlatformAvoidance {
             distances,
             linear_gain,
             angular_gain,
+            side_hysteresis: DEFAULT_SIDE_HYSTERESIS,
+            sides: vec![0.0; collision.obstacles().len()],
         })
     }
+
+    /// With the side of an obstacle kept until it lies more than `hysteresis` metres on the
+    /// other side of the tool's line (0: re-decided every step, as earlier versions did, which
+    /// made the turn flip on consecutive steps while an obstacle lay near the tool's line).
+    pub fn with_side_hysteresis(mut self, hysteresis: f64) -> Result<Self, ObjectiveError> {
+        if !(hysteresis.is_finite() && hysteresis >= 0.0) {
+            return Err(ObjectiveError::NonFinite {
+                objective: "objective `platform-avoidance`".into(),
+                field: "side_hysteresis".into(),
+                value: hysteresis,
+            });
+        }
+        self.side_hysteresis = hysteresis;
+        Ok(self)
+    }
+
+    /// The side obstacle `obstacle` is passed on, its closest point `lateral` metres left of
+    /// the tool's line: the side it was passed on so far, until it lies beyond the band on
+    /// the other side (the first time, its side, left on the line itself).
+    fn side_of(&mut self, obstacle: usize, lateral: f64) -> f64 {
+        let seen = if lateral >= 0.0 { 1.0 } else { -1.0 };
+        let Some(side) = self.sides.get_mut(obstacle) else {
+            return seen;
+        };
+        if *side == 0.0 || (seen != *side && lateral.abs() > self.side_hysteresis) {
+            *side = seen;
+        }
+        *side
+    }
 }
+
+/// The band (m) about the tool's line within which an obstacle keeps the side it is passed on
+/// (docs/motion.md): wider than what one period moves an obstacle sideways at the shipped
+/// speeds and periods, so that the turn cannot flip back and forth across the line.
+pub const DEFAULT_SIDE_HYSTERESIS: f64 = 0.05;
 
 impl Objective for PlatformAvoidance {
     fn name(&self) -> &str {
@@ -98,11 +139,8 @@ impl Objective for PlatformAvoidance {
             let bearing = rel.y.atan2(rel.x) - heading;
             let cos_b = bearing.cos();
             let rho = self.distances.strength(p.distance);
-            let side = if (p.obstacle_point - tool).dot(&left) >= 0.0 {
-                1.0
-            } else {
-                -1.0
-            };
+            let lateral = (p.obstacle_point - tool).dot(&left);
+            let side = self.side_of(p.obstacle, lateral);
             forward -= self.linear_gain * rho * cos_b;
             sideways -= self.linear_gain * rho * side;
             turn -= self.angular_gain * rho * side * 0.5 * (1.0 + cos_b);
@@ -141,6 +179,14 @@ pub struct PlatformAvoidanceConfig {
     /// Distance (m) to keep.
     #[serde(default)]
     pub safety_distance: f64,
+    /// Band (m) about the tool's line within which an obstacle keeps its side
+    /// ([`DEFAULT_SIDE_HYSTERESIS`]; 0: re-decided every step, as in earlier versions).
+    #[serde(default = "default_side_hysteresis")]
+    pub side_hysteresis: f64,
+}
+
+fn default_side_hysteresis() -> f64 {
+    DEFAULT_SIDE_HYSTERESIS
 }
 
 impl crate::ObjectiveConfig for PlatformAvoidanceConfig {
@@ -153,12 +199,15 @@ impl crate::ObjectiveConfig for PlatformAvoidanceConfig {
             influence: self.influence_distance,
             safety: self.safety_distance,
         };
-        Ok(Box::new(PlatformAvoidance::new(
-            ctx.robot,
-            ctx.collision()?,
-            distances,
-            self.linear_gain,
-            self.angular_gain,
-        )?))
+        Ok(Box::new(
+            PlatformAvoidance::new(
+                ctx.robot,
+                ctx.collision()?,
+                distances,
+                self.linear_gain,
+                self.angular_gain,
+            )?
+            .with_side_hysteresis(self.side_hysteresis)?,
+        ))
     }
 }
