@@ -39,7 +39,7 @@ pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, 
 pub use context::StepContext;
 pub use limits::{
     AccelerationLimit, AccelerationLimitConfig, Limit, LimitSpecs, PositionLimit,
-    PositionLimitConfig, VelocityLimit, WheelSpeedLimit, WheelSpeedLimitConfig,
+    PositionLimitConfig, VelocityLimit, WheelSpeedLimit, WheelSpeedLimitConfig, braking_speed,
 };
 #[cfg(feature = "collision")]
 pub use limits::{

@@ -4,7 +4,8 @@
 mod support;
 
 use nalgebra::DVector;
-use nullspace_objectives::{AccelerationLimit, ObjectiveError};
+use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::{AccelerationLimit, ObjectiveError, braking_speed};
 use proptest::prelude::*;
 use support::{akasha, limit_from_toml, tighten};
 
@@ -20,9 +21,20 @@ proptest! {
         let q = [0.0; 6];
         let previous = DVector::from_vec(previous);
         let mut limit = AccelerationLimit::new(&[amax; 5]).unwrap();
-        let start = (centre - half_width, centre + half_width);
-        let (lo, hi) = tighten(&mut limit, robot.as_ref(), &q, &previous, start);
+        let box_ = (centre - half_width, centre + half_width);
+        let (lo, hi) = tighten(&mut limit, robot.as_ref(), &q, &previous, box_);
+        let limits = robot.limits();
         for i in 0..5 {
+            // Arm joints first get the speed from which they brake before their limits.
+            let start = if i >= 2 {
+                let c = i + 1;
+                let up = braking_speed(limits.position_upper[c] - q[c], amax, 0.1);
+                let down = braking_speed(q[c] - limits.position_lower[c], amax, 0.1);
+                let hi = box_.1.min(up).max(box_.0);
+                (box_.0.max(-down).min(hi), hi)
+            } else {
+                box_
+            };
             let (band_lo, band_hi) = (previous[i] - amax * 0.1, previous[i] + amax * 0.1);
             prop_assert!(lo[i] <= hi[i]);
             prop_assert!(lo[i] >= start.0 && hi[i] <= start.1, "the box wins");

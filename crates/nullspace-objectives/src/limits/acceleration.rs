@@ -56,7 +56,8 @@ impl LimitConfig for AccelerationLimitConfig {
 }
 
 /// A band around the previous command, `v(k-1) -+ amax T0`, read from
-/// [`StepContext::previous_command`]. Where the band misses the box so far (which the velocity
+/// [`StepContext::previous_command`], and, on arm joints, the speed from which the joint can
+/// still brake before its position limits at `amax` ([`braking_speed`]). Where the band misses the box so far (which the velocity
 /// and position limits set), those limits win (they protect the robot; the band only smooths)
 /// and the bound nearest the band is used. Add it after them.
 #[derive(Debug, Clone)]
@@ -81,6 +82,85 @@ impl AccelerationLimit {
     }
 }
 
+impl AccelerationLimit {
+    /// Bounds each arm joint with an acceleration limit by the speed from which it can still
+    /// stop before its position limits ([`braking_speed`]), so that a command the band allows
+    /// now never leaves the next step without one that keeps the range.
+    fn brake_before_position_limits(
+        &self,
+        ctx: &StepContext<'_>,
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) {
+        let model = ctx.model();
+        let limits = model.limits();
+        let kind = model.base_kind();
+        let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
+        let q = ctx.q();
+        for i in nvb..lower.len() {
+            let a = self.limits[i];
+            if !a.is_finite() {
+                continue;
+            }
+            let c = nqb + i - nvb;
+            let (lo, hi) = (lower[i], upper[i]);
+            let up = braking_speed(limits.position_upper[c] - q[c], a, ctx.period);
+            let down = braking_speed(q[c] - limits.position_lower[c], a, ctx.period);
+            upper[i] = hi.min(up).max(lo);
+            lower[i] = lo.max(-down).min(upper[i]);
+        }
+    }
+}
+
+/// The largest speed `v >= 0` from which a joint `distance` short of its limit stops before it
+/// in discrete time: moving at `v` for one period `T0`, then at `v - a T0`, `v - 2 a T0`, ...
+/// while positive, with positions integrated as the Euler plant does (`q += T0 v`). The travel
+/// `T0 ((m + 1) v - a T0 m (m + 1) / 2)`, `m = ceil(v / (a T0)) - 1`, is continuous and
+/// increasing in `v`; the answer is where it equals `distance` (0 at or past the limit;
+/// infinite for an infinite distance). This is the discrete-time viability bound of Del Prete,
+/// "Joint position and velocity bounds in discrete-time acceleration/torque control of robot
+/// manipulators" (IEEE RA-L 2018), for a velocity-controlled joint: if `v(k)` keeps to it at
+/// `q(k)`, then `v(k) - a T0` keeps to it at `q(k + 1)`, so the acceleration band and the
+/// position limits can always be met together.
+///
+/// ```
+/// use nullspace_objectives::braking_speed;
+/// // 1 cm from the limit at 10 rad/s^2 and 10 ms: slower than sqrt(2 a d) = 0.447 rad/s,
+/// // which ignores the period spent at full speed.
+/// let v = braking_speed(0.01, 10.0, 0.01);
+/// assert!(v > 0.35 && v < 0.447);
+/// assert_eq!(braking_speed(-0.1, 10.0, 0.01), 0.0);
+/// ```
+pub fn braking_speed(distance: f64, acceleration: f64, period: f64) -> f64 {
+    if distance.is_nan() || distance <= 0.0 {
+        return 0.0;
+    }
+    if !distance.is_finite() || !acceleration.is_finite() {
+        return f64::INFINITY;
+    }
+    let step = acceleration * period;
+    // With `m` further periods of braking, travel = d gives `v(m)`; the answer is the smallest
+    // `m` with `v(m) <= (m + 1) a T0` (`v(m)` minus that bound decreases with `m`). The
+    // continuous-time estimate sqrt(2 a d) puts it within a few of the start.
+    let speed = |m: f64| distance / (period * (m + 1.0)) + step * m / 2.0;
+    let fits = |m: f64| speed(m) <= (m + 1.0) * step;
+    let mut m = ((2.0 * acceleration * distance).sqrt() / step)
+        .floor()
+        .max(0.0);
+    if m >= 1e6 || m.is_nan() {
+        // Millions of periods to stop (a limit too far to matter): the continuous form of
+        // the same travel, `T0 (v / (a T0) + 1) v / 2 = d`.
+        return 0.5 * step * ((1.0 + 8.0 * distance / (period * step)).sqrt() - 1.0);
+    }
+    while m > 0.0 && fits(m - 1.0) {
+        m -= 1.0;
+    }
+    while !fits(m) {
+        m += 1.0;
+    }
+    speed(m)
+}
+
 impl Limit for AccelerationLimit {
     fn name(&self) -> &str {
         "acceleration"
@@ -92,6 +172,7 @@ impl Limit for AccelerationLimit {
         lower: &mut [f64],
         upper: &mut [f64],
     ) -> Result<(), ObjectiveError> {
+        self.brake_before_position_limits(ctx, lower, upper);
         let previous = ctx.previous_command;
         for i in 0..lower.len() {
             let reach = self.limits[i] * ctx.period;
@@ -107,5 +188,43 @@ impl Limit for AccelerationLimit {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::braking_speed;
+
+    /// The travel of the braking sequence from `v`, step by step as the Euler plant moves.
+    fn travel(v: f64, a: f64, period: f64) -> f64 {
+        let (mut speed, mut travel) = (v, 0.0);
+        while speed > 0.0 {
+            travel += period * speed;
+            speed -= a * period;
+        }
+        travel
+    }
+
+    #[test]
+    fn the_braking_speed_stops_exactly_at_the_limit() {
+        for &(d, a, t) in &[
+            (0.01, 10.0, 0.01),
+            (0.3, 2.0, 0.05),
+            (1e-6, 50.0, 0.1),
+            (2.0, 0.5, 0.1),
+            (0.05, 1e-3, 0.01),
+        ] {
+            let v = braking_speed(d, a, t);
+            assert!(
+                (travel(v, a, t) - d).abs() <= 1e-9 * (1.0 + d),
+                "{d} {a} {t}: {v}"
+            );
+            // Any faster and the sequence overshoots.
+            assert!(travel(v * (1.0 + 1e-6) + 1e-12, a, t) > d);
+        }
+        assert_eq!(braking_speed(0.0, 1.0, 0.1), 0.0);
+        assert_eq!(braking_speed(f64::INFINITY, 1.0, 0.1), f64::INFINITY);
+        let far = braking_speed(1e12, 1.0, 0.01);
+        assert!(far.is_finite() && (far - (2e12f64).sqrt()).abs() < 1e-3 * far);
     }
 }

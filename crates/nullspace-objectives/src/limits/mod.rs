@@ -10,7 +10,7 @@ mod self_damper;
 mod velocity;
 mod wheel_speed;
 
-pub use acceleration::{AccelerationLimit, AccelerationLimitConfig};
+pub use acceleration::{AccelerationLimit, AccelerationLimitConfig, braking_speed};
 #[cfg(feature = "collision")]
 pub use collision_damper::{CollisionDamper, CollisionDamperConfig};
 pub use position::{PositionLimit, PositionLimitConfig};

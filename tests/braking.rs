@@ -1,0 +1,140 @@
+//! Position, velocity and acceleration limits together stay feasible in discrete time
+//! (docs/motion.md): with an acceleration limit on every input of the shipped robots, the QP
+//! driven by random far targets from random states inside the limits never fails, never breaks
+//! a velocity, position or acceleration limit, because each arm joint's speed is bounded by the
+//! speed from which it can still brake before its position limits.
+
+mod robot_stacks;
+mod support;
+
+use nullspace_kinematics::KinematicModel;
+use nullspace_objectives::braking_speed;
+use robot_stacks::{Rng, scenario_per_step, stacks, targets};
+
+/// Runs per stack and steps per run (`NULLSPACE_BRAKING_RUNS` raises the runs).
+const STEPS: usize = 40;
+
+#[test]
+fn limits_stay_feasible_with_acceleration_limits() {
+    let runs: usize = std::env::var("NULLSPACE_BRAKING_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10);
+    let mut rng = Rng(0xb4a_4e5);
+    let (mut total, mut steps, mut braked) = (0, 0, 0);
+    let mut failures = Vec::new();
+    for (robot, text) in stacks(&mut rng) {
+        let q0 = match robot {
+            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
+            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
+            _ => {
+                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
+            }
+        };
+        // Build once to read the input names, then with a limit on every input.
+        let header = "duration = 1\nperiod = 0.05\nsolver = \"qp\"\n";
+        let plain = format!("{header}{text}\n[initial]\nq = {q0}\n");
+        let (_dir, scenario) = scenario_per_step(robot, &plain);
+        let names = scenario.robot.input_names().to_vec();
+        // Written with three decimals, read back exactly.
+        let accelerations: Vec<f64> = names
+            .iter()
+            .map(|_| (rng.uniform(1.0, 20.0) * 1e3).round() / 1e3)
+            .collect();
+        let table: Vec<String> = names
+            .iter()
+            .zip(&accelerations)
+            .map(|(n, a)| format!("{n} = {a:.3}"))
+            .collect();
+        let full = format!("{plain}\n[limits.acceleration]\n{}\n", table.join("\n"));
+        let (_dir, scenario) = scenario_per_step(robot, &full);
+        for _ in 0..runs {
+            let mut controller = scenario.assemble().unwrap().controller;
+            let model = controller.model().clone();
+            let limits = model.limits().clone();
+            let kind = model.base_kind();
+            let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
+            let period = 0.05;
+            let mut q: Vec<f64> = (0..model.nq())
+                .map(|c| {
+                    let (lo, hi) = (limits.position_lower[c], limits.position_upper[c]);
+                    rng.uniform(lo.max(-3.0), hi.min(3.0))
+                })
+                .collect();
+            let mut previous = vec![0.0; model.nv()];
+            total += 1;
+            for k in 0..STEPS {
+                let targets = targets(&mut rng, &controller);
+                let step = match controller.step_tasks(&q, None, &targets) {
+                    Ok(step) => step,
+                    Err(e) => {
+                        failures.push(format!("{robot}, step {k}: {e}"));
+                        break;
+                    }
+                };
+                if step.fallback.is_some() {
+                    failures.push(format!("{robot}, step {k}: fallback at q = {q:?}"));
+                    break;
+                }
+                steps += 1;
+                let v = step.command.as_slice().to_vec();
+                for i in 0..v.len() {
+                    let a = (v[i] - previous[i]).abs() / period;
+                    if a > accelerations[i] * (1.0 + 1e-9) + 1e-9 {
+                        failures.push(format!(
+                            "{robot}, step {k}: {} accelerates at {a} over {}",
+                            names[i], accelerations[i]
+                        ));
+                    }
+                    if v[i].abs() > limits.velocity[i] * (1.0 + 1e-9) {
+                        failures.push(format!("{robot}, step {k}: {} at {}", names[i], v[i]));
+                    }
+                }
+                // The arm's coordinates as the Euler plant moves them (the base's do not
+                // matter here: it has no position limits).
+                for i in nvb..v.len() {
+                    let c = nqb + i - nvb;
+                    // Whether the braking bound, not the velocity or one-period position
+                    // bound, held this command.
+                    let (up, down) = (
+                        limits.position_upper[c] - q[c],
+                        q[c] - limits.position_lower[c],
+                    );
+                    let a = accelerations[i];
+                    let (brake_up, brake_down) =
+                        (braking_speed(up, a, period), braking_speed(down, a, period));
+                    let held = (v[i] >= 0.99 * brake_up
+                        && brake_up < 0.99 * (up / period).min(limits.velocity[i]))
+                        || (-v[i] >= 0.99 * brake_down
+                            && brake_down < 0.99 * (down / period).min(limits.velocity[i]));
+                    braked += usize::from(held);
+                    q[c] += period * v[i];
+                    let excess =
+                        (q[c] - limits.position_upper[c]).max(limits.position_lower[c] - q[c]);
+                    if excess > 1e-9 {
+                        failures.push(format!(
+                            "{robot}, step {k}: {} leaves its range by {excess}",
+                            names[i]
+                        ));
+                    }
+                }
+                previous = v;
+            }
+        }
+    }
+    println!("{total} runs, {steps} steps, {braked} commands held by the braking bound");
+    assert!(
+        failures.is_empty(),
+        "{}:\n{}",
+        failures.len(),
+        failures[..failures.len().min(20)].join("\n")
+    );
+    assert!(
+        steps >= total * STEPS * 9 / 10,
+        "{steps} steps of {total} runs"
+    );
+    assert!(
+        braked * 100 >= steps,
+        "the braking bound held only {braked} commands"
+    );
+}
