@@ -1,5 +1,5 @@
 //! Fuzzing of every loader of user input: URDF, SRDF, meshes (STL, OBJ, COLLADA), robot
-//! manifest, scenario and trajectory expressions. Inputs are random mutations of the shipped files (byte flips, deletions,
+//! manifest, ros2_control joint_limits.yaml, scenario and trajectory expressions. Inputs are random mutations of the shipped files (byte flips, deletions,
 //! duplications, interesting tokens) and random bytes; each case must return Ok or a typed
 //! error — never panic, abort or hang.
 //!
@@ -127,6 +127,8 @@ enum Target {
     Mesh,
     Manifest,
     ManifestUrdf,
+    /// A robot's ros2_control joint_limits.yaml, read through its manifest.
+    JointLimits,
     Scenario,
     Expression,
 }
@@ -151,7 +153,11 @@ impl Corpus {
             let mut names: Vec<String> = fs::read_dir(&folder)
                 .unwrap()
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .filter(|n| [".urdf", ".toml", ".srdf"].iter().any(|e| n.ends_with(e)))
+                .filter(|n| {
+                    [".urdf", ".toml", ".srdf", ".yaml"]
+                        .iter()
+                        .any(|e| n.ends_with(e))
+                })
                 .collect();
             if let Ok(meshes) = fs::read_dir(folder.join("meshes")) {
                 names.extend(
@@ -199,6 +205,9 @@ fn is_srdf(name: &str) -> bool {
 }
 fn is_mesh(name: &str) -> bool {
     [".stl", ".obj", ".dae"].iter().any(|e| name.ends_with(e))
+}
+fn is_joint_limits(name: &str) -> bool {
+    name.ends_with(".yaml")
 }
 fn is_manifest(name: &str) -> bool {
     name == "robot.toml"
@@ -266,7 +275,7 @@ fn feed(target: Target, bytes: &[u8], folder: &Path, name: &str, scratch: &Path)
                 Err(_) => "refused",
             }
         }
-        Target::Manifest | Target::ManifestUrdf => {
+        Target::Manifest | Target::ManifestUrdf | Target::JointLimits => {
             let path = stage(scratch, folder, name, bytes);
             let manifest = if matches!(target, Target::Manifest) {
                 path
@@ -329,7 +338,15 @@ fn loaders_survive_mutated_and_random_inputs() {
     let scenarios = corpus.of(is_scenario);
     let srdfs = corpus.of(is_srdf);
     let meshes = corpus.of(is_mesh);
-    for kind in [&urdfs, &manifests, &scenarios, &srdfs, &meshes] {
+    let joint_limits = corpus.of(is_joint_limits);
+    for kind in [
+        &urdfs,
+        &manifests,
+        &scenarios,
+        &srdfs,
+        &meshes,
+        &joint_limits,
+    ] {
         assert!(!kind.is_empty());
     }
     // Every mesh format is in the corpus.
@@ -353,6 +370,7 @@ fn loaders_survive_mutated_and_random_inputs() {
             Target::Mesh,
             Target::Manifest,
             Target::ManifestUrdf,
+            Target::JointLimits,
             Target::Scenario,
             Target::Scenario,
             Target::Expression,
@@ -363,6 +381,7 @@ fn loaders_survive_mutated_and_random_inputs() {
             Target::Srdf => rng.pick(&srdfs),
             Target::Mesh => rng.pick(&meshes),
             Target::Manifest => rng.pick(&manifests),
+            Target::JointLimits => rng.pick(&joint_limits),
             Target::Scenario => rng.pick(&scenarios),
             Target::Expression => &urdfs[0],
         };

@@ -177,6 +177,14 @@ pub enum KinematicsError {
         /// The joints that exist.
         known: String,
     },
+    /// A ros2_control `joint_limits.yaml` could not be parsed or holds a bad value.
+    #[error("{path}: {message}", path = .path.display())]
+    JointLimitsFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, naming the joint and field.
+        message: String,
+    },
     /// A vector passed to a kinematics routine has the wrong length.
     #[error("{what} has {found} entries, but the robot `{robot}` has {expected}")]
     DimensionMismatch {

@@ -32,6 +32,8 @@ mod error;
 mod files;
 mod geometry;
 #[cfg(feature = "urdf")]
+mod joint_limits_file;
+#[cfg(feature = "urdf")]
 mod manifest;
 mod model;
 mod robot;
@@ -51,11 +53,13 @@ pub use files::{
 };
 pub use geometry::{CollisionShape, MAX_GEOMETRY_EXTENT, MeshPoints, Primitive, ShapeSource};
 #[cfg(feature = "urdf")]
+pub use joint_limits_file::JointLimitsFile;
+#[cfg(feature = "urdf")]
 pub use manifest::{
     BaseSpec, CapsuleSpec, CollisionSpec, FootprintSpec, JointLimitOverride, RobotManifest,
 };
 pub use model::{Configuration, KinematicModel, KinematicsData, Limits};
-pub use robot::Robot;
+pub use robot::{JointLimitUpdate, Robot};
 pub use self_collision::{PairExclusion, SelfCollision};
 #[cfg(feature = "urdf")]
 pub use urdf::{

@@ -14,12 +14,17 @@
 //! max_angular_velocity = 1.5  # rad/s
 //! max_linear_acceleration = 1.0   # m/s^2, optional
 //! max_angular_acceleration = 3.0  # rad/s^2, optional
+//! # max_linear_jerk = 20.0        # m/s^3, optional (and max_angular_jerk, rad/s^3)
 //! # wheels = { radius = 0.1, track_width = 0.5, max_speed = 12.0 }  # optional (unicycle)
 //!
-//! [joint_limits.q2]           # optional overrides of the URDF limits
+//! # joint_limits_file = "joint_limits.yaml"  # optional: a ros2_control joint_limits.yaml
+//!
+//! [joint_limits.q2]           # optional overrides of the URDF limits (and of that file)
 //! lower = -0.35
 //! upper = 2.8
 //! velocity = 1.5
+//! acceleration = 5.0          # rad/s^2, optional (none by default)
+//! jerk = 100.0                # rad/s^3, optional (none by default)
 //!
 //! [collision]                 # optional
 //! strict_geometry = false     # true: a mesh that cannot be used is an error, not a warning
@@ -59,6 +64,10 @@ pub struct RobotManifest {
     /// The platform.
     #[serde(default)]
     pub base: BaseSpec,
+    /// A ros2_control `joint_limits.yaml` (relative to the manifest): its position, velocity,
+    /// acceleration and jerk limits replace the URDF's, and `joint_limits` replaces them in
+    /// turn ([`JointLimitsFile`](crate::JointLimitsFile)).
+    pub joint_limits_file: Option<PathBuf>,
     /// Overrides of joint limits, by joint name.
     #[serde(default)]
     pub joint_limits: BTreeMap<String, JointLimitOverride>,
@@ -146,6 +155,10 @@ pub struct BaseSpec {
     pub max_linear_acceleration: Option<f64>,
     /// Largest angular acceleration in rad/s^2.
     pub max_angular_acceleration: Option<f64>,
+    /// Largest forward (and sideways) jerk in m/s^3: `|u(k) - 2 u(k-1) + u(k-2)| <= j T0^2`.
+    pub max_linear_jerk: Option<f64>,
+    /// Largest angular jerk in rad/s^3.
+    pub max_angular_jerk: Option<f64>,
     /// The wheels of a differential-drive (`unicycle`) base: wheel speeds beside `(u, w)` in
     /// the output, and wheel speed limits.
     pub wheels: Option<WheelsSpec>,
@@ -160,6 +173,8 @@ impl Default for BaseSpec {
             max_angular_velocity: None,
             max_linear_acceleration: None,
             max_angular_acceleration: None,
+            max_linear_jerk: None,
+            max_angular_jerk: None,
             wheels: None,
         }
     }
@@ -175,6 +190,23 @@ pub struct JointLimitOverride {
     pub upper: Option<f64>,
     /// Largest absolute velocity.
     pub velocity: Option<f64>,
+    /// Largest absolute acceleration (rad/s^2 or m/s^2); none by default.
+    pub acceleration: Option<f64>,
+    /// Largest absolute jerk (rad/s^3 or m/s^3); none by default.
+    pub jerk: Option<f64>,
+}
+
+impl JointLimitOverride {
+    /// The same values as a [`JointLimitUpdate`](crate::JointLimitUpdate).
+    pub fn update(&self) -> crate::JointLimitUpdate {
+        crate::JointLimitUpdate {
+            lower: self.lower,
+            upper: self.upper,
+            velocity: self.velocity,
+            acceleration: self.acceleration,
+            jerk: self.jerk,
+        }
+    }
 }
 
 /// `path` without `.` components and with `folder/..` pairs dropped where `folder` is a real
@@ -246,6 +278,13 @@ impl RobotManifest {
         let folder = path.parent().unwrap_or_else(|| Path::new("."));
         if let Some(srdf) = manifest.collision.srdf.as_mut().filter(|p| p.is_relative()) {
             *srdf = folder.join(&*srdf);
+        }
+        if let Some(file) = manifest
+            .joint_limits_file
+            .as_mut()
+            .filter(|p| p.is_relative())
+        {
+            *file = folder.join(&*file);
         }
         for dir in &mut manifest.mesh_paths {
             if dir.is_relative() {
@@ -325,8 +364,15 @@ impl RobotManifest {
             "base.max_angular_acceleration",
             self.base.max_angular_acceleration,
         )?;
+        positive("base.max_linear_jerk", self.base.max_linear_jerk)?;
+        positive("base.max_angular_jerk", self.base.max_angular_jerk)?;
         for (joint, limits) in &self.joint_limits {
             positive(&format!("joint_limits.{joint}.velocity"), limits.velocity)?;
+            positive(
+                &format!("joint_limits.{joint}.acceleration"),
+                limits.acceleration,
+            )?;
+            positive(&format!("joint_limits.{joint}.jerk"), limits.jerk)?;
             for (field, value) in [("lower", limits.lower), ("upper", limits.upper)] {
                 if let Some(v) = value.filter(|v| v.is_nan()) {
                     return Err(KinematicsError::InvalidValue {

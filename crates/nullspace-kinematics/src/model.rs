@@ -46,9 +46,18 @@ pub trait KinematicModel: Send + Sync {
 
     /// The largest rate of change of each input (m/s^2 or rad/s^2, `+inf` for none), when the
     /// robot declares any (the manifest's `[base] max_linear_acceleration` and
-    /// `max_angular_acceleration`); `None` by default. A controller installs them as an
+    /// `max_angular_acceleration`, a joint's `acceleration`, a `joint_limits.yaml`'s
+    /// `max_acceleration`); `None` by default. A controller installs them as an
     /// acceleration limit, `|v_i(k) - v_i(k-1)| <= a_i T0`.
     fn acceleration_limits(&self) -> Option<&[f64]> {
+        None
+    }
+
+    /// The largest jerk of each input (m/s^3 or rad/s^3, `+inf` for none), when the robot
+    /// declares any (the manifest's `[base] max_linear_jerk`, `max_angular_jerk`, a joint's
+    /// `jerk`, a `joint_limits.yaml`'s `max_jerk`); `None` by default. A controller installs
+    /// them as a jerk limit, `|v_i(k) - 2 v_i(k-1) + v_i(k-2)| <= j_i T0^2`.
+    fn jerk_limits(&self) -> Option<&[f64]> {
         None
     }
 

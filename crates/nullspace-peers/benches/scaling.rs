@@ -80,7 +80,15 @@ fn with_active_limit(robot: &Robot, q: &[f64]) -> Robot {
         (Some(qj - 5e-4), None)
     };
     limited
-        .override_joint_limits("bench", &name, lower, upper, None)
+        .override_joint_limits(
+            "bench",
+            &name,
+            &nullspace_kinematics::JointLimitUpdate {
+                lower,
+                upper,
+                ..Default::default()
+            },
+        )
         .unwrap();
     limited
 }

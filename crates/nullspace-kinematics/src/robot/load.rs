@@ -5,6 +5,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Vector3};
 
 use super::Robot;
+use crate::JointLimitsFile;
 use crate::manifest::{CollisionSpec, RobotManifest};
 use crate::urdf::validate::closest;
 use crate::urdf::{MeshOptions, SrdfDocument, UrdfDocument};
@@ -170,15 +171,16 @@ impl Robot {
             let rules = self_collision_rules(path, &doc, &robot, &manifest.collision)?;
             robot.set_self_collision(Some(rules));
         }
+        robot.set_base_jerk_limits(
+            manifest.base.max_linear_jerk.unwrap_or(f64::INFINITY),
+            manifest.base.max_angular_jerk.unwrap_or(f64::INFINITY),
+        );
+        if let Some(file) = &manifest.joint_limits_file {
+            robot.apply_joint_limits_file(&doc, &JointLimitsFile::read(file)?)?;
+        }
         for (joint, limits) in &manifest.joint_limits {
             let context = format!("{}: joint_limits", path.display());
-            robot.override_joint_limits(
-                &context,
-                joint,
-                limits.lower,
-                limits.upper,
-                limits.velocity,
-            )?;
+            robot.override_joint_limits(&context, joint, &limits.update())?;
         }
         Ok(robot)
     }
@@ -236,6 +238,39 @@ impl Robot {
                 Vector3::from(capsule.to),
                 capsule.radius,
             ));
+        }
+        Ok(())
+    }
+}
+
+impl Robot {
+    /// Applies a ros2_control `joint_limits.yaml` read for the URDF `doc`: a joint of the
+    /// robot takes the file's limits; a joint of the URDF outside the robot (a gripper's, a
+    /// fixed one) is skipped, as a file for the whole robot names them; any other name is an
+    /// error naming the file and the joint, with the nearest joint of the URDF.
+    pub(crate) fn apply_joint_limits_file(
+        &mut self,
+        doc: &UrdfDocument,
+        file: &JointLimitsFile,
+    ) -> Result<(), KinematicsError> {
+        let context = file.path.display().to_string();
+        for (joint, update) in &file.joints {
+            if self.chain.joints.iter().any(|j| &j.name == joint) {
+                self.override_joint_limits(&context, joint, update)?;
+                continue;
+            }
+            if doc.robot.joints.iter().any(|j| &j.name == joint) {
+                continue;
+            }
+            let suggestion = closest(joint, doc.robot.joints.iter().map(|j| j.name.as_str()))
+                .map_or(String::new(), |name| format!("; did you mean `{name}`?"));
+            return Err(KinematicsError::JointLimitsFile {
+                path: file.path.clone(),
+                message: format!(
+                    "joint `{joint}` is not a joint of {}{suggestion}",
+                    doc.path.display()
+                ),
+            });
         }
         Ok(())
     }

@@ -8,9 +8,12 @@ use crate::{
     SelfCollision, ShapeSource,
 };
 
+mod limits;
 #[cfg(feature = "urdf")]
 mod load;
 mod model_impl;
+
+pub use limits::JointLimitUpdate;
 
 /// Immutable robot model (`Send + Sync`): base kind, arm chain or tree, names and limits.
 ///
@@ -56,6 +59,8 @@ pub struct Robot {
     drive: Option<DifferentialDrive>,
     /// Acceleration limits per input, when any is declared.
     acceleration: Option<Vec<f64>>,
+    /// Jerk limits per input, when any is declared.
+    jerk: Option<Vec<f64>>,
     /// Which pairs of its own links are checked for self-collision, when it is on.
     self_collision: Option<SelfCollision>,
     /// The names of `chain.links`, for frames by name.
@@ -113,6 +118,7 @@ impl Robot {
             warnings: Vec::new(),
             drive: None,
             acceleration: None,
+            jerk: None,
             self_collision: None,
         }
     }
@@ -172,43 +178,6 @@ impl Robot {
         Ok(Robot::new(name, base, chain))
     }
 
-    /// Sets the platform's velocity limits (linear applies to `u`, or to `vx` and `vy` each).
-    pub fn set_base_limits(&mut self, max_linear: f64, max_angular: f64) {
-        match self.base {
-            BaseKind::Fixed => {}
-            BaseKind::Unicycle => {
-                self.limits.velocity[0] = max_linear;
-                self.limits.velocity[1] = max_angular;
-            }
-            BaseKind::Omnidirectional => {
-                self.limits.velocity[0] = max_linear;
-                self.limits.velocity[1] = max_linear;
-                self.limits.velocity[2] = max_angular;
-            }
-        }
-    }
-
-    /// Sets the platform's acceleration limits (m/s^2 for `u`, or `vx` and `vy` each; rad/s^2
-    /// for the turn rate; `+inf` for none), read by
-    /// [`KinematicModel::acceleration_limits`](crate::KinematicModel::acceleration_limits).
-    /// Nothing is limited on a fixed base, or when both are infinite.
-    pub fn set_base_acceleration_limits(&mut self, max_linear: f64, max_angular: f64) {
-        let mut limits = vec![f64::INFINITY; self.limits.velocity.len()];
-        match self.base {
-            BaseKind::Fixed => {}
-            BaseKind::Unicycle => {
-                limits[0] = max_linear;
-                limits[1] = max_angular;
-            }
-            BaseKind::Omnidirectional => {
-                limits[0] = max_linear;
-                limits[1] = max_linear;
-                limits[2] = max_angular;
-            }
-        }
-        self.acceleration = limits.iter().any(|a| a.is_finite()).then_some(limits);
-    }
-
     /// Gives a differential-drive (`Unicycle`) base its wheels; refused on other bases, which
     /// are not driven by two wheels on one axle.
     pub fn set_differential_drive(
@@ -222,55 +191,6 @@ impl Robot {
             });
         }
         self.drive = Some(drive);
-        Ok(())
-    }
-
-    /// Replaces some limits of the moving joint `joint`; `None` keeps the current value.
-    pub fn override_joint_limits(
-        &mut self,
-        context: &str,
-        joint: &str,
-        lower: Option<f64>,
-        upper: Option<f64>,
-        velocity: Option<f64>,
-    ) -> Result<(), KinematicsError> {
-        let index = self
-            .chain
-            .joints
-            .iter()
-            .position(|j| j.name == joint)
-            .ok_or_else(|| KinematicsError::UnknownJoint {
-                context: context.to_string(),
-                joint: joint.to_string(),
-                known: self
-                    .chain
-                    .joints
-                    .iter()
-                    .map(|j| j.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })?;
-        let (qi, vi) = (
-            self.base.coordinate_count() + index,
-            self.base.input_count() + index,
-        );
-        let lo = lower.unwrap_or(self.limits.position_lower[qi]);
-        let hi = upper.unwrap_or(self.limits.position_upper[qi]);
-        if lo > hi {
-            return Err(KinematicsError::InvalidValue {
-                context: format!("{context}.{joint}"),
-                field: "lower".into(),
-                value: lo,
-                expected: "a lower limit not above the upper limit",
-            });
-        }
-        self.limits.position_lower[qi] = lo;
-        self.limits.position_upper[qi] = hi;
-        if let Some(v) = velocity {
-            self.limits.velocity[vi] = v;
-        }
-        let j = &mut self.chain.joints[index];
-        (j.lower, j.upper, j.max_velocity) = (lo, hi, self.limits.velocity[vi]);
         Ok(())
     }
 

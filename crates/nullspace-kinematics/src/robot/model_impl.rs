@@ -43,6 +43,10 @@ impl KinematicModel for Robot {
         self.acceleration.as_deref()
     }
 
+    fn jerk_limits(&self) -> Option<&[f64]> {
+        self.jerk.as_deref()
+    }
+
     fn self_collision(&self) -> Option<&SelfCollision> {
         self.self_collision.as_ref()
     }
