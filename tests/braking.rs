@@ -138,3 +138,151 @@ fn limits_stay_feasible_with_acceleration_limits() {
         "the braking bound held only {braked} commands"
     );
 }
+
+/// Jerk limits on top (docs/motion.md): with acceleration limits in 1-20 and jerk limits in
+/// 20-400 per input, the QP still never fails and never breaks a velocity, position or
+/// acceleration limit, and the jerk band gives way only where a position or velocity limit
+/// needs the change: every command over its jerk limit sits on the joint's braking or
+/// one-period position bound, or on its velocity limit.
+#[test]
+fn jerk_limits_yield_only_to_position_and_velocity_limits() {
+    let runs: usize = std::env::var("NULLSPACE_BRAKING_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let mut rng = Rng(0x7e_4c);
+    let period = 0.05;
+    let (mut steps, mut jerk_held, mut on_position, mut on_velocity) = (0, 0, 0, 0);
+    let mut failures = Vec::new();
+    for (robot, text) in stacks(&mut rng) {
+        let q0 = match robot {
+            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
+            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
+            _ => {
+                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
+            }
+        };
+        let header = format!("duration = 1\nperiod = {period}\nsolver = \"qp\"\n");
+        let plain = format!("{header}{text}\n[initial]\nq = {q0}\n");
+        let (_dir, scenario) = scenario_per_step(robot, &plain);
+        let names = scenario.robot.input_names().to_vec();
+        let mut draw = |lo: f64, hi: f64| -> Vec<f64> {
+            names
+                .iter()
+                .map(|_| (rng.uniform(lo, hi) * 1e3).round() / 1e3)
+                .collect()
+        };
+        let accelerations = draw(1.0, 20.0);
+        let jerks = draw(20.0, 400.0);
+        let table = |values: &[f64]| -> String {
+            names
+                .iter()
+                .zip(values)
+                .map(|(n, x)| format!("{n} = {x:.3}\n"))
+                .collect()
+        };
+        let full = format!(
+            "{plain}\n[limits.acceleration]\n{}\n[limits.jerk]\n{}",
+            table(&accelerations),
+            table(&jerks)
+        );
+        let (_dir, scenario) = scenario_per_step(robot, &full);
+        for _ in 0..runs {
+            let mut controller = scenario.assemble().unwrap().controller;
+            let model = controller.model().clone();
+            let limits = model.limits().clone();
+            let kind = model.base_kind();
+            let (nqb, nvb) = (kind.coordinate_count(), kind.input_count());
+            let mut q: Vec<f64> = (0..model.nq())
+                .map(|c| {
+                    let (lo, hi) = (limits.position_lower[c], limits.position_upper[c]);
+                    rng.uniform(lo.max(-3.0), hi.min(3.0))
+                })
+                .collect();
+            let (mut v1, mut v2) = (vec![0.0; model.nv()], vec![0.0; model.nv()]);
+            for k in 0..STEPS {
+                let targets = targets(&mut rng, &controller);
+                let step = match controller.step_tasks(&q, None, &targets) {
+                    Ok(step) if step.fallback.is_none() => step,
+                    Ok(_) => {
+                        failures.push(format!("{robot}, step {k}: fallback at q = {q:?}"));
+                        break;
+                    }
+                    Err(e) => {
+                        failures.push(format!("{robot}, step {k}: {e}"));
+                        break;
+                    }
+                };
+                steps += 1;
+                let v = step.command.as_slice().to_vec();
+                for i in 0..v.len() {
+                    let a = (v[i] - v1[i]).abs() / period;
+                    if a > accelerations[i] * (1.0 + 1e-9) + 1e-9 {
+                        failures.push(format!("{robot}, step {k}: {} at {a} m/s^2", names[i]));
+                    }
+                    if v[i].abs() > limits.velocity[i] * (1.0 + 1e-9) {
+                        failures.push(format!("{robot}, step {k}: {} at {}", names[i], v[i]));
+                    }
+                    let jerk = (v[i] - 2.0 * v1[i] + v2[i]).abs() / (period * period);
+                    if jerk <= jerks[i] * (1.0 + 1e-9) + 1e-9 {
+                        jerk_held += 1;
+                        continue;
+                    }
+                    // Over its jerk limit: only where a position or velocity limit set the
+                    // command (a position limit reached under braking leaves an acceleration
+                    // the jerk limit cannot take back in time before the velocity limit).
+                    let on = |b: f64| (v[i] - b).abs() <= 1e-9 * (1.0 + b.abs());
+                    let on_position_bound = i >= nvb && {
+                        let c = nqb + i - nvb;
+                        let (up, down) = (
+                            limits.position_upper[c] - q[c],
+                            q[c] - limits.position_lower[c],
+                        );
+                        let a = accelerations[i];
+                        [
+                            up / period,
+                            braking_speed(up, a, period),
+                            -down / period,
+                            -braking_speed(down, a, period),
+                        ]
+                        .into_iter()
+                        .any(on)
+                    };
+                    let vmax = limits.velocity[i];
+                    if on_position_bound {
+                        on_position += 1;
+                    } else if on(vmax) || on(-vmax) {
+                        on_velocity += 1;
+                    } else {
+                        failures.push(format!(
+                            "{robot}, step {k}: {} jerks at {jerk} over {} off any position or \
+                             velocity bound (v {} after {} and {})",
+                            names[i], jerks[i], v[i], v1[i], v2[i]
+                        ));
+                    }
+                }
+                for i in nvb..v.len() {
+                    let c = nqb + i - nvb;
+                    q[c] += period * v[i];
+                    let excess =
+                        (q[c] - limits.position_upper[c]).max(limits.position_lower[c] - q[c]);
+                    if excess > 1e-9 {
+                        failures.push(format!("{robot}, step {k}: {} by {excess}", names[i]));
+                    }
+                }
+                v2 = std::mem::replace(&mut v1, v);
+            }
+        }
+    }
+    println!(
+        "{steps} steps: {jerk_held} commands within their jerk limits, over on {on_position} \
+         held by a position bound and {on_velocity} by a velocity limit"
+    );
+    assert!(
+        failures.is_empty(),
+        "{}:\n{}",
+        failures.len(),
+        failures[..failures.len().min(20)].join("\n")
+    );
+    assert!(steps >= 100, "{steps} steps");
+}

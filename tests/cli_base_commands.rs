@@ -102,9 +102,11 @@ fn base_acceleration_limits_from_the_manifest_are_reported_and_held_by_the_qp() 
         assert!(printed.contains("  acceleration     max u "), "{printed}");
         let accelerations = &summary(&out)["acceleration"];
         let names: Vec<&String> = accelerations.as_object().unwrap().keys().collect();
-        assert_eq!(names, ["u", "w"], "{solver}: only the limited inputs");
+        // The base's limits and the torso's and arm's (robot.toml), every input limited.
+        assert_eq!(names.len(), 10, "{solver}: {names:?}");
         assert_eq!(accelerations["u"]["limit"], 1.0);
         assert_eq!(accelerations["w"]["limit"], 2.0);
+        assert_eq!(accelerations["torso_lift_joint"]["limit"], 0.1);
 
         // The summary's maximum is the largest change of the logged command per period.
         let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();

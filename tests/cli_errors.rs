@@ -392,13 +392,22 @@ fn limit_entries_name_their_field() {
         &["field `limits.collision-damper`", "needs [[obstacles]]"],
     );
     assert_mentions(
-        &run_with("limits.jerk.u=1"),
+        &run_with("limits.snap.u=1"),
         &[
-            "unknown field `jerk`",
+            "unknown field `snap`",
             "position",
             "acceleration",
+            "jerk",
             "collision-damper",
         ],
+    );
+    assert_mentions(
+        &run_with("limits.jerk.q2=0"),
+        &["field `limits.jerk.q2`", "positive"],
+    );
+    assert_mentions(
+        &run_with("limits.jerk={enabled=false, q2=100.0}"),
+        &["limits.jerk", "q2", "enabled = false"],
     );
     assert_mentions(
         &run_with("collision.enabled=true"),

@@ -100,7 +100,13 @@ fn check(summary: &Value, inputs: &[(String, Vec<f64>)], period: f64) -> (usize,
 
 #[test]
 fn chattering_commands_are_counted_as_documented() {
-    let penalised = ["qp.formulation=\"penalised\""];
+    // The undamped, penalised levels without the Panda's acceleration and jerk limits, as the
+    // defect was found.
+    let penalised = [
+        "qp.formulation=\"penalised\"",
+        "limits.acceleration={enabled=false}",
+        "limits.jerk={enabled=false}",
+    ];
     let (summary, inputs, period) = run("robots/omni-panda/pose.toml", "qp", &penalised);
     let (reversals, oscillations) = check(&summary, &inputs, period);
     // The defect this measure was made to show: hundreds of flips near the singularity (562

@@ -14,8 +14,8 @@ use robot_stacks::{Rng, scenario_per_step, stacks, targets};
 
 /// The documented bounds on `|v(q + d) - v(q)|_inf / (|d|_inf (1 + |b|_inf))`, `b` the task
 /// velocity the command answers (docs/motion.md): the QP's command is held by the limits
-/// (measured worst 193 over 4,800 states), the closed form's is not, and below the damping
-/// threshold `epsilon` its sensitivity grows as `1 / sigma^2` (measured worst 4.8e4).
+/// (measured worst 13.2 over 1,200 states), the closed form's is not, and below the damping
+/// threshold `epsilon` its sensitivity grows as `1 / sigma^2` (measured worst 6.3e3).
 const QP_CONTINUITY: f64 = 1e3;
 const CLOSED_FORM_CONTINUITY: f64 = 1e5;
 /// The perturbation.
@@ -46,6 +46,9 @@ fn command(
     q: &[f64],
     targets: &[nullspace_objectives::tasks::TaskTarget],
 ) -> Option<(Vec<f64>, bool, bool, f64)> {
+    // The same history for both states: the rate limits' bands are centred on it.
+    let rest = vec![0.0; controller.model().nv()];
+    controller.set_command_history(&rest).ok()?;
     let step = controller.step_tasks(q, None, targets).ok()?;
     if step.fallback.is_some() {
         return None;

@@ -307,3 +307,29 @@ def test_targets_in_the_base_link() -> None:
               "frame_of_reference": "odometry"}],
             period=0.1,
         )
+
+
+def test_rate_limits_are_held_from_the_history_given() -> None:
+    """The Panda's acceleration and jerk limits (its joint_limits.yaml) reach Python; the QP
+    holds the acceleration band around the command history, which `set_command_history` sets;
+    `limits={"acceleration": {"enabled": False}}` turns them off."""
+    robot = nullspace.Robot.load(ROOT / "robots/omni-panda/robot.toml")
+    acceleration = robot.acceleration_limits
+    assert np.isinf(acceleration[:3]).all()
+    assert list(acceleration[3:]) == [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]
+    assert robot.jerk_limits[4] == 3750.0
+    tasks = [{"name": "hand", "kind": "position", "frame": robot.tip_link, "gains": [0.5]}]
+    q = np.concatenate([[0.0, 0.0, 0.0], [0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]])
+    goal = robot.pose(q)
+    goal[:3, 3] += [0.5, 0.3, -0.3]
+    period = 0.05
+    for limits, bounded in [(None, True), ({"acceleration": {"enabled": False}}, False)]:
+        controller = nullspace.Controller(robot, tasks, period=period, solver="qp", limits=limits)
+        history = np.zeros(robot.nv)
+        history[5] = 1.0  # panda_joint3 held at 1 rad/s
+        controller.set_command_history(history)
+        v = controller.step_command(q, [goal])
+        change = np.abs(v - history) / period
+        assert (change <= acceleration * (1 + 1e-9)).all() == bounded, change
+    with pytest.raises(ValueError, match="command has 3 values"):
+        controller.set_command_history([0.0, 0.0, 0.0])

@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use nullspace_kinematics::{KinematicModel, KinematicsData};
 use nullspace_objectives::tasks::{Frame, FrameTask};
 use nullspace_objectives::{
-    AccelerationLimit, Limit, Objective, PositionLimit, VelocityLimit, WheelSpeedLimit,
+    AccelerationLimit, JerkLimit, Limit, Objective, PositionLimit, VelocityLimit, WheelSpeedLimit,
 };
 #[cfg(feature = "collision")]
 use nullspace_objectives::{CollisionData, CollisionModel};
@@ -70,6 +70,8 @@ pub struct TrackingController {
     pub(crate) objective_velocity: DVector<f64>,
     pub(crate) command: DVector<f64>,
     pub(crate) previous_command: DVector<f64>,
+    /// The command before that, `v(k-2)` (jerk limits read it).
+    pub(crate) command_before_previous: DVector<f64>,
     /// The report of the last step.
     pub(crate) report: SolveReport,
 }
@@ -145,6 +147,7 @@ impl TrackingController {
             objective_velocity: DVector::zeros(nv),
             command: DVector::zeros(nv),
             previous_command: DVector::zeros(nv),
+            command_before_previous: DVector::zeros(nv),
             report: SolveReport::uncomputed(),
             model,
             task: None,
@@ -165,6 +168,11 @@ impl TrackingController {
         // After the velocity and position limits, which the acceleration band yields to.
         if let Some(limits) = controller.model.acceleration_limits() {
             let limit = AccelerationLimit::new(limits)?;
+            controller.add_limit(Box::new(limit))?;
+        }
+        // After the acceleration band, which the jerk band yields to in turn.
+        if let Some(limits) = controller.model.jerk_limits() {
+            let limit = JerkLimit::new(limits)?;
             controller.add_limit(Box::new(limit))?;
         }
         Ok(controller)
@@ -309,6 +317,20 @@ impl TrackingController {
         self.set_limit(Box::new(AccelerationLimit::new(limits)?))
     }
 
+    /// Sets jerk limits `|v_i(k) - 2 v_i(k-1) + v_i(k-2)| <= jmax_i T0^2` (one per input;
+    /// `inf` for none), after the acceleration limits, which they yield to. The commands
+    /// before the first step are zero.
+    pub fn set_jerk_limits(&mut self, limits: &[f64]) -> Result<(), ControlError> {
+        if limits.len() != self.model.nv() {
+            return Err(ControlError::InvalidParameter {
+                field: "jerk limits (count)",
+                value: limits.len() as f64,
+                expected: "one limit per input",
+            });
+        }
+        self.set_limit(Box::new(JerkLimit::new(limits)?))
+    }
+
     /// Replaces the installed limit with the same [`Limit::name`] (e.g. the default
     /// `"position"` limit), keeping its place, or adds `limit` after the others. Limits that
     /// yield to others (the acceleration band yields to the velocity and position limits) are
@@ -327,6 +349,23 @@ impl TrackingController {
                     limit,
                 };
                 self.resize_rows()
+            }
+            // The acceleration band goes before a jerk band already there, which yields to it.
+            None if limit.name() == "acceleration" => {
+                match self.limits.iter().position(|l| l.limit.name() == "jerk") {
+                    Some(slot) => {
+                        self.limits.insert(
+                            slot,
+                            LimitBlock {
+                                rows: DMatrix::zeros(limit.rows(), self.model.nv()),
+                                bounds: DVector::zeros(limit.rows()),
+                                limit,
+                            },
+                        );
+                        self.resize_rows()
+                    }
+                    None => self.add_limit(limit),
+                }
             }
             None => self.add_limit(limit),
         }
@@ -393,6 +432,35 @@ impl TrackingController {
     /// The command `v(k)` of the last step.
     pub fn command(&self) -> &DVector<f64> {
         &self.command
+    }
+
+    /// Sets the command history the acceleration and jerk limits read, as if the inputs had
+    /// been held at `command` for the last two steps: the velocities a robot measured when the
+    /// controller takes over, or zeros to start again from rest (a new controller starts so).
+    ///
+    /// ```
+    /// # use std::sync::Arc;
+    /// # use nullspace_control::{Task, TaskKind, TrackingController};
+    /// # use nullspace_kinematics::AkashaModel;
+    /// # use nullspace_solvers::PseudoInverse;
+    /// let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+    /// let mut controller = TrackingController::new(
+    ///     Arc::new(AkashaModel::default()), task, 0.1, Box::new(PseudoInverse::default())).unwrap();
+    /// controller.set_command_history(&[0.2, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    /// assert_eq!(controller.command()[0], 0.2);
+    /// ```
+    pub fn set_command_history(&mut self, command: &[f64]) -> Result<(), ControlError> {
+        if command.len() != self.model.nv() || command.iter().any(|v| !v.is_finite()) {
+            return Err(ControlError::InvalidParameter {
+                field: "command history",
+                value: command.len() as f64,
+                expected: "one finite velocity per input",
+            });
+        }
+        self.command.copy_from_slice(command);
+        self.previous_command.copy_from_slice(command);
+        self.command_before_previous.copy_from_slice(command);
+        Ok(())
     }
 
     /// Kinematics at the last step's `q(k)`.

@@ -56,13 +56,16 @@ impl TrackingController {
     ) -> Result<StepOutput<'_>, ControlError> {
         let model = self.model.as_ref();
         // The command of the last step is this step's `v(k-1)` (acceleration limits read it).
+        self.command_before_previous
+            .copy_from(&self.previous_command);
         self.previous_command.copy_from(&self.command);
         let config = Configuration::compute(model, q, &mut self.data)?;
         let rows = self.stack.rows;
 
         // Proximities once per step, for every objective and limit that reads them.
         let primary_rows = self.stack.tasks[self.stack.by_priority()[0]].task.rows();
-        let mut ctx = StepContext::new(config, self.period, primary_rows, &self.previous_command);
+        let mut ctx = StepContext::new(config, self.period, primary_rows, &self.previous_command)
+            .with_command_before_previous(&self.command_before_previous);
         ctx.measured_tool = measured_tool.copied();
         #[cfg(feature = "collision")]
         let ctx = match &mut self.collision {

@@ -241,6 +241,11 @@ macro_rules! objective_registry {
 
 pub(crate) use objective_registry;
 
+/// Serde default: `true`.
+pub(crate) fn yes() -> bool {
+    true
+}
+
 /// Serde default: 1.
 pub(crate) fn one() -> f64 {
     1.0

@@ -35,6 +35,9 @@ pub struct StepContext<'a> {
     pub task_rows: usize,
     /// The command `v(k-1)` of the previous step (zero before the first).
     pub previous_command: &'a DVector<f64>,
+    /// The command `v(k-2)` before it (zero before the second step; `previous_command` in a
+    /// context made by [`StepContext::new`], as if the input had been steady).
+    pub command_before_previous: &'a DVector<f64>,
     /// The tool pose a sensor measured this step, when it replaces forward kinematics (a
     /// tool task reads it).
     pub measured_tool: Option<Isometry3<f64>>,
@@ -56,10 +59,17 @@ impl<'a> StepContext<'a> {
             period,
             task_rows,
             previous_command,
+            command_before_previous: previous_command,
             measured_tool: None,
             #[cfg(feature = "collision")]
             collision: None,
         }
+    }
+
+    /// The same context with the command `v(k-2)` (jerk limits read it).
+    pub fn with_command_before_previous(mut self, command: &'a DVector<f64>) -> Self {
+        self.command_before_previous = command;
+        self
     }
 
     /// The same context with this step's collision proximities.

@@ -38,8 +38,9 @@ pub use collision::{
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
 pub use limits::{
-    AccelerationLimit, AccelerationLimitConfig, Limit, LimitSpecs, PositionLimit,
-    PositionLimitConfig, VelocityLimit, WheelSpeedLimit, WheelSpeedLimitConfig, braking_speed,
+    AccelerationLimit, AccelerationLimitConfig, JerkLimit, JerkLimitConfig, Limit, LimitSpecs,
+    PositionLimit, PositionLimitConfig, RateLimitConfig, VelocityLimit, WheelSpeedLimit,
+    WheelSpeedLimitConfig, braking_speed,
 };
 #[cfg(feature = "collision")]
 pub use limits::{

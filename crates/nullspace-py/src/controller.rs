@@ -413,6 +413,25 @@ impl PyController {
         self.command(py, out)
     }
 
+    /// Sets the command history the acceleration and jerk limits read, as if the inputs had
+    /// been held at `command` for the last two steps: the velocities the robot measured when
+    /// the controller takes over, or zeros to start again from rest.
+    fn set_command_history(&mut self, command: Bound<'_, PyAny>) -> PyResult<()> {
+        let mut values = Vec::new();
+        read_vector(&command, &mut values, "command")?;
+        let robot = self.robot.get();
+        check_length(
+            &robot.robot,
+            "command",
+            values.len(),
+            robot.robot.nv(),
+            robot.robot.input_names(),
+        )?;
+        self.controller
+            .set_command_history(&values)
+            .map_err(control_error)
+    }
+
     /// Runs `steps` control steps at `q` with `targets` inside Rust, timing each: the
     /// durations in nanoseconds, to compare with the same step called from Python (the
     /// overhead of the call). The controller's state moves on as after `steps` calls.

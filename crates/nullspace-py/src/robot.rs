@@ -200,6 +200,22 @@ impl PyRobot {
         PyArray1::from_slice(py, self.robot.limits().velocity.as_slice())
     }
 
+    /// Largest acceleration of each input (`inf` when unlimited; all `inf` when the robot
+    /// declares none).
+    #[getter]
+    fn acceleration_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let none = vec![f64::INFINITY; self.robot.nv()];
+        PyArray1::from_slice(py, self.robot.acceleration_limits().unwrap_or(&none))
+    }
+
+    /// Largest jerk of each input (`inf` when unlimited; all `inf` when the robot declares
+    /// none).
+    #[getter]
+    fn jerk_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let none = vec![f64::INFINITY; self.robot.nv()];
+        PyArray1::from_slice(py, self.robot.jerk_limits().unwrap_or(&none))
+    }
+
     /// The file it was loaded from: its `robot.toml` manifest or its bare URDF.
     #[getter]
     fn source_path(&self) -> Option<PathBuf> {

@@ -79,6 +79,8 @@ pub struct SimulationLog {
     pub wheels: Option<DifferentialDrive>,
     /// The robot's acceleration limit per input (`+inf` for none), when it declares any.
     pub acceleration_limits: Option<Vec<f64>>,
+    /// The robot's jerk limit per input (`+inf` for none), when it declares any.
+    pub jerk_limits: Option<Vec<f64>>,
     /// Damping applied by the solver (0 away from singularities).
     pub damping: Vec<f64>,
     /// Inputs outside their step bounds in the solver's answer (the closed form reports them).
@@ -165,6 +167,7 @@ impl SimulationLog {
             closed_form: Vec::with_capacity(rows),
             wheels: model.differential_drive().copied(),
             acceleration_limits: model.acceleration_limits().map(<[f64]>::to_vec),
+            jerk_limits: model.jerk_limits().map(<[f64]>::to_vec),
             damping: Vec::with_capacity(rows),
             solver_bound_violations: Vec::with_capacity(rows),
             solver_row_violations: Vec::with_capacity(rows),

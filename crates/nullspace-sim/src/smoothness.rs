@@ -42,6 +42,9 @@ pub struct InputSmoothness {
     /// Largest `|v(k) - 2 v(k-1) + v(k-2)| / T0^2` (m/s^3 or rad/s^3).
     #[serde(serialize_with = "real")]
     pub max_jerk: f64,
+    /// The input's jerk limit, `null` when the robot gives none.
+    #[serde(serialize_with = "real_or_null")]
+    pub jerk_limit: Option<f64>,
     /// Root mean square of the jerk.
     #[serde(serialize_with = "real")]
     pub rms_jerk: f64,
@@ -87,6 +90,10 @@ pub struct RunSmoothness {
     pub max_acceleration_share: Option<f64>,
     /// The largest jerk.
     pub max_jerk: Worst,
+    /// The largest jerk as a share of its limit, over the inputs that have one (`null`
+    /// without jerk limits); above 1 the limit was broken.
+    #[serde(serialize_with = "real_or_null")]
+    pub max_jerk_share: Option<f64>,
     /// The largest RMS jerk.
     pub rms_jerk: Worst,
     /// The largest roughness.
@@ -118,7 +125,12 @@ impl Smoothness {
                 .as_ref()
                 .and_then(|a| a.get(i).copied())
                 .filter(|a| a.is_finite());
-            let stats = input_smoothness(&series, log.period, limit, acceleration_limit);
+            let mut stats = input_smoothness(&series, log.period, limit, acceleration_limit);
+            stats.jerk_limit = log
+                .jerk_limits
+                .as_ref()
+                .and_then(|j| j.get(i).copied())
+                .filter(|j| j.is_finite());
             inputs.insert(name.clone(), stats);
         }
         Smoothness {
@@ -194,6 +206,7 @@ fn input_smoothness(
         max_acceleration,
         acceleration_limit,
         max_jerk: jerk().fold(0.0, f64::max),
+        jerk_limit: None,
         rms_jerk: root_mean_square(jerk()),
         reversals,
         oscillations,
@@ -231,6 +244,10 @@ fn run_smoothness(inputs: &BTreeMap<String, InputSmoothness>) -> RunSmoothness {
             .filter_map(|s| s.acceleration_limit.map(|a| s.max_acceleration / a))
             .reduce(f64::max),
         max_jerk: worst(|s| s.max_jerk),
+        max_jerk_share: inputs
+            .values()
+            .filter_map(|s| s.jerk_limit.map(|j| s.max_jerk / j))
+            .reduce(f64::max),
         rms_jerk: worst(|s| s.rms_jerk),
         roughness: worst(|s| s.roughness),
     }

@@ -131,6 +131,11 @@ const ROWS: &[Row] = &[
         value: |s| Cell::Real(s.metrics.smoothness.worst.max_acceleration_share),
     },
     Row {
+        label: "jerk max over its limit",
+        unit: "",
+        value: |s| Cell::Real(s.metrics.smoothness.worst.max_jerk_share),
+    },
+    Row {
         label: "jerk rms (worst input)",
         unit: "m/s^3 or rad/s^3",
         value: |s| Cell::Real(Some(s.metrics.smoothness.worst.rms_jerk.value)),

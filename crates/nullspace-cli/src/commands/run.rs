@@ -295,19 +295,7 @@ pub fn human_summary(s: &Summary) -> String {
         );
     }
     if let Some(accelerations) = &m.acceleration {
-        let parts: Vec<String> = accelerations
-            .iter()
-            .map(|(input, a)| {
-                let unit = input_rate_unit(input);
-                format!(
-                    "{input} {} {unit} (limit {}, {} over)",
-                    Fixed(a.max, 3),
-                    Number(a.limit),
-                    a.violations
-                )
-            })
-            .collect();
-        out += &format!("  acceleration     max {}\n", parts.join(", "));
+        out += &acceleration_line(accelerations);
     }
     out += &smoothness_line(&m.smoothness.worst);
     out += &format!(
@@ -355,6 +343,49 @@ pub fn human_summary(s: &Summary) -> String {
     out
 }
 
+/// The printed summary's acceleration line: the base's inputs and every input over its limit,
+/// then how close the others came to theirs (a 17-input robot stays on one line).
+fn acceleration_line(
+    accelerations: &std::collections::BTreeMap<String, nullspace_sim::AccelerationStats>,
+) -> String {
+    const BASE: [&str; 4] = ["u", "vx", "vy", "w"];
+    let shown = |input: &str, a: &nullspace_sim::AccelerationStats| {
+        BASE.contains(&input) || a.violations > 0
+    };
+    let part = |input: &str, a: &nullspace_sim::AccelerationStats| {
+        format!(
+            "{input} {} {} (limit {}, {} over)",
+            Fixed(a.max, 3),
+            input_rate_unit(input),
+            Number(a.limit),
+            a.violations
+        )
+    };
+    let mut parts: Vec<String> = BASE
+        .iter()
+        .filter_map(|b| accelerations.get(*b).map(|a| part(b, a)))
+        .collect();
+    parts.extend(
+        accelerations
+            .iter()
+            .filter(|(input, a)| !BASE.contains(&input.as_str()) && shown(input, a))
+            .map(|(input, a)| part(input, a)),
+    );
+    let rest: Vec<(&String, f64)> = accelerations
+        .iter()
+        .filter(|(input, a)| !shown(input, a))
+        .map(|(input, a)| (input, a.max / a.limit))
+        .collect();
+    if let Some((input, share)) = rest.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)) {
+        parts.push(format!(
+            "{} more within their limits (at most {:.0}%, {input})",
+            rest.len(),
+            100.0 * share
+        ));
+    }
+    format!("  acceleration     max {}\n", parts.join(", "))
+}
+
 /// The printed summary's smoothness line (docs/motion.md): counts with the input that has
 /// most, then the worst input's acceleration, RMS jerk and roughness.
 fn smoothness_line(w: &nullspace_sim::RunSmoothness) -> String {
@@ -383,12 +414,15 @@ fn smoothness_line(w: &nullspace_sim::RunSmoothness) -> String {
         &|input| input_rate_unit(input).replace("s^2", "s^3"),
         1,
     );
+    let jerk_share = w.max_jerk_share.map_or(String::new(), |s| {
+        format!(", jerk max {:.0}% of its limit", 100.0 * s)
+    });
     let roughness = match &w.roughness.input {
         Some(input) => format!("{} ({input})", Fixed(w.roughness.value, 3)),
         None => "-".to_string(),
     };
     format!(
-        "  smoothness       {}, {}, acceleration max {acceleration}{share}, jerk rms max {jerk}, roughness max {roughness}\n",
+        "  smoothness       {}, {}, acceleration max {acceleration}{share}, jerk rms max {jerk}{jerk_share}, roughness max {roughness}\n",
         count(w.reversals, "reversals", &w.most_reversals),
         count(w.oscillations, "oscillations", &w.most_oscillations),
     )

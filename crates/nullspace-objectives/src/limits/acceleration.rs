@@ -7,26 +7,49 @@ use serde::Deserialize;
 
 use crate::{BuildContext, Limit, LimitConfig, ObjectiveError, StepContext};
 
-/// `[limits.acceleration]`: `amax` by input name (m/s^2 or rad/s^2); inputs not named are not
-/// limited.
-///
-/// ```
-/// let config: nullspace_objectives::AccelerationLimitConfig =
-///     toml::from_str("u = 3.0\nw = 5.0").unwrap();
-/// assert_eq!(config.limits["w"], 5.0);
-/// ```
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(transparent)]
-pub struct AccelerationLimitConfig {
-    /// `amax` by input name, each positive and finite.
+/// The table of `[limits.acceleration]` and `[limits.jerk]`: a rate limit by input name, each
+/// positive and finite, replacing the robot's declared ones of that kind (inputs not named are
+/// not limited); or `enabled = false` alone, which turns the robot's declared ones off (the
+/// run still measures the commands against them).
+#[derive(Debug, Clone, Deserialize)]
+pub struct RateLimitConfig {
+    /// `false`: the robot's declared limits of this kind are not held.
+    #[serde(default = "crate::config::yes")]
+    pub enabled: bool,
+    /// The limit by input name.
+    #[serde(flatten)]
     pub limits: BTreeMap<String, f64>,
 }
 
-impl LimitConfig for AccelerationLimitConfig {
-    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Limit>, ObjectiveError> {
-        let robot = ctx.robot;
+impl Default for RateLimitConfig {
+    fn default() -> Self {
+        RateLimitConfig {
+            enabled: true,
+            limits: BTreeMap::new(),
+        }
+    }
+}
+
+impl RateLimitConfig {
+    /// One limit per input of `robot` (`inf` where none), checked: every name an input, every
+    /// value positive and finite, no names beside `enabled = false`.
+    pub fn per_input(
+        &self,
+        robot: &dyn nullspace_kinematics::KinematicModel,
+    ) -> Result<Vec<f64>, ObjectiveError> {
         let names = robot.input_names();
         let mut limits = vec![f64::INFINITY; names.len()];
+        if !self.enabled {
+            if let Some(name) = self.limits.keys().next() {
+                return Err(ObjectiveError::Config {
+                    field: name.clone(),
+                    message: "is given with `enabled = false`; give limits, or turn the \
+                              robot's off, not both"
+                        .into(),
+                });
+            }
+            return Ok(limits);
+        }
         for (name, &a) in &self.limits {
             let field = || name.clone();
             let i = names
@@ -51,7 +74,30 @@ impl LimitConfig for AccelerationLimitConfig {
             }
             limits[i] = a;
         }
-        Ok(Box::new(AccelerationLimit::new(&limits)?))
+        Ok(limits)
+    }
+}
+
+/// `[limits.acceleration]`: `amax` by input name (m/s^2 or rad/s^2), replacing the robot's
+/// declared acceleration limits; `enabled = false` alone turns them off ([`RateLimitConfig`]).
+///
+/// ```
+/// let config: nullspace_objectives::AccelerationLimitConfig =
+///     toml::from_str("u = 3.0\nw = 5.0").unwrap();
+/// assert_eq!(config.0.limits["w"], 5.0);
+/// let off: nullspace_objectives::AccelerationLimitConfig =
+///     toml::from_str("enabled = false").unwrap();
+/// assert!(!off.0.enabled);
+/// ```
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(transparent)]
+pub struct AccelerationLimitConfig(pub RateLimitConfig);
+
+impl LimitConfig for AccelerationLimitConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Limit>, ObjectiveError> {
+        Ok(Box::new(AccelerationLimit::new(
+            &self.0.per_input(ctx.robot)?,
+        )?))
     }
 }
 

@@ -4,15 +4,19 @@
 mod acceleration;
 #[cfg(feature = "collision")]
 mod collision_damper;
+mod jerk;
 mod position;
 #[cfg(feature = "collision")]
 mod self_damper;
 mod velocity;
 mod wheel_speed;
 
-pub use acceleration::{AccelerationLimit, AccelerationLimitConfig, braking_speed};
+pub use acceleration::{
+    AccelerationLimit, AccelerationLimitConfig, RateLimitConfig, braking_speed,
+};
 #[cfg(feature = "collision")]
 pub use collision_damper::{CollisionDamper, CollisionDamperConfig};
+pub use jerk::{JerkLimit, JerkLimitConfig};
 pub use position::{PositionLimit, PositionLimitConfig};
 #[cfg(feature = "collision")]
 pub use self_damper::{SelfCollisionDamper, SelfCollisionDamperConfig};
@@ -27,6 +31,7 @@ use nalgebra::{DMatrix, DVector};
 crate::config::limit_registry! {
     "position" => position: PositionLimitConfig,
     "acceleration" => acceleration: AccelerationLimitConfig,
+    "jerk" => jerk: JerkLimitConfig,
     "wheel-speed" => wheel_speed: WheelSpeedLimitConfig,
     #[cfg(feature = "collision")]
     "collision-damper" => collision_damper: CollisionDamperConfig,

@@ -116,6 +116,12 @@ class Robot:
     def velocity_limits(self) -> _FloatArray:
         """Largest absolute velocity of each input (`inf` when unlimited)."""
     @property
+    def acceleration_limits(self) -> _FloatArray:
+        """Largest acceleration of each input (`inf` when unlimited)."""
+    @property
+    def jerk_limits(self) -> _FloatArray:
+        """Largest jerk of each input (`inf` when unlimited)."""
+    @property
     def source_path(self) -> Path | None:
         """The file it was loaded from: its `robot.toml` manifest or its bare URDF."""
     @property
@@ -275,6 +281,8 @@ class Controller:
         out: _FloatArray | None = None,
     ) -> _FloatArray:
         """`step` without building the report: the loop's fast path."""
+    def set_command_history(self, command: _ArrayLike) -> None:
+        """Sets the commands the acceleration and jerk limits read, as if held for two steps."""
     def bench_step(
         self,
         q: _ArrayLike,

@@ -1,0 +1,100 @@
+//! Jerk limits: `|v_i(k) - 2 v_i(k-1) + v_i(k-2)| <= jmax_i T0^2`, for drives whose
+//! acceleration cannot jump either.
+
+use nalgebra::DVector;
+use serde::Deserialize;
+
+use super::acceleration::{RateLimitConfig, braking_speed};
+use crate::{BuildContext, Limit, LimitConfig, ObjectiveError, StepContext};
+
+/// `[limits.jerk]`: `jmax` by input name (m/s^3 or rad/s^3), replacing the robot's declared
+/// jerk limits; `enabled = false` alone turns them off.
+///
+/// ```
+/// let config: nullspace_objectives::JerkLimitConfig =
+///     toml::from_str("panda_joint1 = 7500.0").unwrap();
+/// assert_eq!(config.0.limits["panda_joint1"], 7500.0);
+/// ```
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(transparent)]
+pub struct JerkLimitConfig(pub RateLimitConfig);
+
+impl LimitConfig for JerkLimitConfig {
+    fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Limit>, ObjectiveError> {
+        Ok(Box::new(JerkLimit::new(&self.0.per_input(ctx.robot)?)?))
+    }
+}
+
+/// A band around the constant-acceleration extrapolation `2 v(k-1) - v(k-2) -+ jmax T0^2`,
+/// read from [`StepContext::previous_command`] and
+/// [`StepContext::command_before_previous`], with the acceleration toward a velocity limit
+/// bounded by the one from which it can still be brought to zero before the limit at `jmax`
+/// ([`braking_speed`] one derivative up). Where the band misses the box so far (velocity,
+/// position and acceleration limits), the box wins and the bound nearest the band is used:
+/// add it after them.
+#[derive(Debug, Clone)]
+pub struct JerkLimit {
+    limits: DVector<f64>,
+}
+
+impl JerkLimit {
+    /// Limits `jmax_i` per input (`inf` for none), each positive.
+    pub fn new(limits: &[f64]) -> Result<Self, ObjectiveError> {
+        if let Some(&j) = limits.iter().find(|j| j.is_nan() || **j <= 0.0) {
+            return Err(ObjectiveError::InvalidParameter {
+                objective: "jerk limit".into(),
+                field: "jerk limit".into(),
+                value: j,
+                expected: "limits must be positive (or inf)",
+            });
+        }
+        Ok(JerkLimit {
+            limits: DVector::from_column_slice(limits),
+        })
+    }
+}
+
+impl Limit for JerkLimit {
+    fn name(&self) -> &str {
+        "jerk"
+    }
+
+    fn tighten(
+        &mut self,
+        ctx: &StepContext<'_>,
+        lower: &mut [f64],
+        upper: &mut [f64],
+    ) -> Result<(), ObjectiveError> {
+        let (t, v1, v2) = (
+            ctx.period,
+            ctx.previous_command,
+            ctx.command_before_previous,
+        );
+        let velocity = &ctx.model().limits().velocity;
+        for i in 0..lower.len() {
+            let j = self.limits[i];
+            if !j.is_finite() {
+                continue;
+            }
+            let reach = j * t * t;
+            let extrapolated = 2.0 * v1[i] - v2[i];
+            // The acceleration (v - v1) / T0 from which the drive can still come to a constant
+            // speed before the velocity limit, its acceleration falling by j T0 per period.
+            let vmax = velocity[i];
+            let up = v1[i] + t * braking_speed(vmax - v1[i], j, t);
+            let down = v1[i] - t * braking_speed(vmax + v1[i], j, t);
+            let band_lo = (extrapolated - reach).max(down.min(extrapolated + reach));
+            let band_hi = (extrapolated + reach).min(up.max(band_lo));
+            let (lo, hi) = (lower[i], upper[i]);
+            if band_lo <= hi && band_hi >= lo {
+                lower[i] = lo.max(band_lo);
+                upper[i] = hi.min(band_hi);
+            } else if band_hi < lo {
+                upper[i] = lo;
+            } else {
+                lower[i] = hi;
+            }
+        }
+        Ok(())
+    }
+}
