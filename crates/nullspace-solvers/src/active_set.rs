@@ -162,7 +162,10 @@ impl RedundancySolver for ActiveSetQp {
             FastPath::Candidate(closed) => closed,
         };
         if self.settings.formulation == QpFormulation::Exact {
-            return self.exact.solve(&self.settings, problem, v, closed);
+            let damping = self.closed_form.damping();
+            return self
+                .exact
+                .solve(&self.settings, problem, v, closed, damping);
         }
         if !problem.is_single_level() {
             return self

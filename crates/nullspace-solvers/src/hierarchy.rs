@@ -62,6 +62,9 @@ pub(crate) struct Hierarchy {
     residual: Vec<f64>,
     delta: Vec<f64>,
     task_residual: DVector<f64>,
+    /// A factor on each input's column (how much of it the levels may use): empty for all of
+    /// it.
+    column_scales: Vec<f64>,
 }
 
 impl Hierarchy {
@@ -77,6 +80,23 @@ impl Hierarchy {
         if self.task_residual.len() != m {
             self.task_residual = DVector::zeros(m);
         }
+    }
+
+    /// [`Hierarchy::solve`] with each input's column scaled by `column_scales` (in `[0, 1]`):
+    /// the levels' projected singular values and dampings over the inputs as far as they are
+    /// left to the levels, e.g. by the limits.
+    pub(crate) fn solve_scaled(
+        &mut self,
+        problem: &VelocityProblem,
+        damping: Damping,
+        column_scales: &[f64],
+        v: &mut DVector<f64>,
+    ) -> Result<HierarchyFacts, SolverError> {
+        self.column_scales.clear();
+        self.column_scales.extend_from_slice(column_scales);
+        let facts = self.solve(problem, damping, v);
+        self.column_scales.clear();
+        facts
     }
 
     /// Writes the prioritised command into `v` (the problem is valid and `v` has length n).
@@ -205,7 +225,8 @@ impl Hierarchy {
             let column = &mut self.columns[c * n..][..n];
             let mut along = 0.0;
             for (j, a) in column.iter_mut().enumerate() {
-                *a = row_weight * problem.jacobian[(r, j)] / self.sqrt_weights[j];
+                let scale = self.column_scales.get(j).copied().unwrap_or(1.0);
+                *a = scale * row_weight * problem.jacobian[(r, j)] / self.sqrt_weights[j];
                 along += *a * self.u[j];
                 frobenius += *a * *a;
             }

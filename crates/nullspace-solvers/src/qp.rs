@@ -305,6 +305,8 @@ pub struct ClarabelQp {
     /// The exact levels by Clarabel, and by the active set when a stage is not solved.
     exact_clarabel: crate::exact::ExactClarabel,
     exact: crate::exact::ExactLevels,
+    /// The closed form's answer of the solve under way (the exact levels' damping reads it).
+    closed_command: DVector<f64>,
 }
 
 impl Default for ClarabelQp {
@@ -345,6 +347,7 @@ impl ClarabelQp {
             certified: None,
             exact_clarabel: crate::exact::ExactClarabel::default(),
             exact: crate::exact::ExactLevels::default(),
+            closed_command: DVector::zeros(0),
         }
     }
 
@@ -528,17 +531,29 @@ impl RedundancySolver for ClarabelQp {
             FastPath::Candidate(closed) => closed,
         };
         if self.settings.formulation == QpFormulation::Exact {
-            let solved = self
-                .exact_clarabel
-                .solve(&self.settings, problem, v, closed.as_ref())?;
+            let damping = self.closed_form.damping();
+            // The closed form's answer, which the active set's stages read if Clarabel fails.
+            if self.closed_command.len() != v.len() {
+                self.closed_command = DVector::zeros(v.len());
+            }
+            self.closed_command.copy_from(v);
+            let solved =
+                self.exact_clarabel
+                    .solve(&self.settings, problem, v, closed.as_ref(), damping)?;
             // A hard level 1 is decided at the stage tolerance, finer than Clarabel's.
             let hard_met = !self.settings.hard || crate::exact::level_met(problem, v.as_slice(), 0);
             if solved && hard_met {
                 let iterations = self.exact_clarabel.iterations;
-                return Ok(self.exact.report_of(problem, v, closed, iterations));
+                let dampings = self.exact_clarabel.dampings(problem.level_count());
+                return Ok(self
+                    .exact
+                    .report_of(problem, v, closed, iterations, dampings));
             }
             // A stage short of Clarabel's tolerance: the active set's exact levels, certified.
-            return self.exact.solve(&self.settings, problem, v, closed);
+            v.copy_from(&self.closed_command);
+            return self
+                .exact
+                .solve(&self.settings, problem, v, closed, damping);
         }
         if !problem.is_single_level() {
             let report =

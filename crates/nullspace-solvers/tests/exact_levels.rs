@@ -49,12 +49,18 @@ struct Tally {
 }
 
 fn run(seed: u64, cases: usize) -> Tally {
-    run_with(seed, cases, |settings| Box::new(ActiveSetQp::new(settings)))
+    run_with(seed, cases, 1e-6, |settings| {
+        Box::new(ActiveSetQp::new(settings))
+    })
 }
 
+/// `equal`: the relative difference of commands counted equal (the active set answers to
+/// rounding; Clarabel's interior point, whose damped stages end about 1e-8 from their optimum
+/// in the objective, to about 1e-5 in the command).
 fn run_with(
     seed: u64,
     cases: usize,
+    equal: f64,
     solver: impl Fn(QpSettings) -> Box<dyn RedundancySolver>,
 ) -> Tally {
     let mut rng = Rng(seed);
@@ -124,7 +130,7 @@ fn run_with(
             Verdict::Better | Verdict::Tied => {
                 let difference = (&v - &w).amax();
                 tally.worst_difference = tally.worst_difference.max(difference);
-                if difference <= 1e-6 * (1.0 + w.amax()) {
+                if difference <= equal * (1.0 + w.amax()) {
                     tally.equal += 1;
                 } else {
                     tally.better += 1;
@@ -184,7 +190,7 @@ fn every_level_at_least_as_good_as_the_exact_reference() {
 #[test]
 fn clarabels_exact_levels_are_at_least_as_good_as_the_exact_reference() {
     holds(
-        &run_with(0xc1a2_abe1, 300, |s| Box::new(ClarabelQp::new(s))),
+        &run_with(0xc1a2_abe1, 300, 1e-5, |s| Box::new(ClarabelQp::new(s))),
         300,
     );
 }

@@ -66,7 +66,8 @@ fn qp_hierarchy_on_its_fast_path_allocates_nothing() {
 fn qp_hierarchy_with_active_bounds_allocates_only_in_clarabel() {
     // Clarabel's solve allocates once per call (a single-level QP with active bounds does the
     // same); the exact levels add nothing of their own: one per stage, each level's and the
-    // preferred velocity's.
+    // preferred velocity's, and a level's second stage where the inputs its limits leave free
+    // ask for more damping. The same levels by the active set allocate nothing.
     let mut v = DVector::zeros(8);
     let mut p = problem(0);
     p.lower.fill(-0.05);
@@ -76,9 +77,12 @@ fn qp_hierarchy_with_active_bounds_allocates_only_in_clarabel() {
     assert!(!report.closed_form);
     let allocations = allocations_of(&mut qp, 0.05);
     assert!(
-        allocations <= 3 * 50,
+        allocations <= 5 * 50,
         "{allocations} allocations in 50 solves"
     );
+    let mut active_set = ActiveSetQp::default();
+    assert!(!active_set.solve(&p, &mut v).unwrap().closed_form);
+    assert_eq!(allocations_of(&mut active_set, 0.05), 0);
     // The penalised levels: one Clarabel call per level.
     let penalised = QpSettings::default().with_formulation(QpFormulation::Penalised);
     let mut qp = ClarabelQp::new(penalised);

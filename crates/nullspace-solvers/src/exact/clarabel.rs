@@ -16,7 +16,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::DVector;
 
 use crate::clarabel_glue::{clarabel_settings, push_input_columns, restart_clock};
-use crate::{QpFailure, QpSettings, SolveReport, SolverError, VelocityProblem};
+use crate::{Damping, QpFailure, QpSettings, SolveReport, SolverError, VelocityProblem};
 
 /// The shape a stage's solver was built for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,6 +51,9 @@ pub(crate) struct ExactClarabel {
     x: Vec<f64>,
     /// Clarabel's iterations over the stages of the last solve.
     pub(crate) iterations: u32,
+    free: super::FreeDamping,
+    /// The damping `lambda_k^2` each level's stage carried in the last solve.
+    dampings: [f64; crate::MAX_LEVELS],
 }
 
 impl ExactClarabel {
@@ -63,7 +66,11 @@ impl ExactClarabel {
         problem: &VelocityProblem,
         v: &mut DVector<f64>,
         closed: Option<&SolveReport>,
+        damping_rule: Damping,
     ) -> Result<bool, SolverError> {
+        // `v` holds the closed form's answer (when `closed` is there), as for the active set.
+        self.free
+            .prepare(problem, damping_rule, closed, v.as_slice());
         let count = problem.level_count();
         if self.solvers.len() < count + 1 {
             self.solvers.resize_with(count + 1, || None);
@@ -85,7 +92,9 @@ impl ExactClarabel {
             let damping = if last {
                 0.0
             } else {
-                super::level_damping(closed, k)
+                let damping = self.free.level_damping(closed, k);
+                self.dampings[k] = damping;
+                damping
             };
             self.write_data(settings, problem, k, shape, damping);
             match self.solve_stage(settings, k, shape) {
@@ -110,6 +119,11 @@ impl ExactClarabel {
             *vi = vi.clamp(problem.lower[i], problem.upper[i]);
         }
         Ok(true)
+    }
+
+    /// The damping of each of the first `count` levels' stages in the last solve.
+    pub(crate) fn dampings(&self, count: usize) -> &[f64] {
+        &self.dampings[..count.min(crate::MAX_LEVELS)]
     }
 
     /// Clarabel on the data written for stage `k`; its answer in `self.x` when `Solved`.

@@ -30,11 +30,16 @@ use nalgebra::DVector;
 use crate::dual_active_set::{DualActiveSet, Level};
 use crate::pseudo_inverse::{bound_violations, row_violations};
 use crate::report::{LevelReport, LevelReports, LevelStatus};
-use crate::{QpFailure, QpSettings, SolveReport, SolveStatus, SolverError, VelocityProblem};
+use crate::{
+    Damping, QpFailure, QpSettings, SolveReport, SolveStatus, SolverError, VelocityProblem,
+};
 
 pub(crate) use clarabel::ExactClarabel;
 pub(crate) use stage::STAGE_TOLERANCE;
 use stage::{Held, Objective, Stage, StageEnd};
+
+mod free_damping;
+pub(crate) use free_damping::FreeDamping;
 
 /// Buffers of the exact lexicographic solve (sized on the first solve of a shape).
 #[derive(Debug, Clone, Default)]
@@ -51,18 +56,28 @@ pub(crate) struct ExactLevels {
     residual: DVector<f64>,
     violated: Vec<usize>,
     row_values: DVector<f64>,
+    free: FreeDamping,
+    /// The damping `lambda_k^2` each level's stage carried in the last solve.
+    dampings: [f64; crate::MAX_LEVELS],
 }
 
 impl ExactLevels {
     /// Solves `problem` (valid, settings valid) into `v`; `closed` is the closed-form
-    /// hierarchy's report when it was computable (for the levels' projected singular values).
+    /// hierarchy's report when it was computable (for the levels' projected singular values),
+    /// and then `v` holds the closed form's answer; `damping_rule` is its damping rule, which a
+    /// level also gets over the inputs the limits leave free ([`FreeDamping`]).
     pub(crate) fn solve(
         &mut self,
         settings: &QpSettings,
         problem: &VelocityProblem,
         v: &mut DVector<f64>,
         closed: Option<SolveReport>,
+        damping_rule: Damping,
     ) -> Result<SolveReport, SolverError> {
+        // `v` holds the closed form's answer (when `closed` is there): what it puts past a
+        // bound is frozen for the levels' damping over their free inputs.
+        self.free
+            .prepare(problem, damping_rule, closed.as_ref(), v.as_slice());
         let (m, n) = problem.jacobian.shape();
         self.held.resize(m, false);
         self.held.fill(false);
@@ -76,20 +91,15 @@ impl ExactLevels {
                 rows: &self.held,
                 targets: &self.targets,
             };
-            let damping = level_damping(closed.as_ref(), k);
-            let objective = if damping > 0.0 {
-                Objective::DampedRows {
-                    start: rows.start,
-                    end: rows.end,
-                    damping,
-                    reference: problem.preferred.as_slice(),
-                }
-            } else {
-                Objective::Rows(rows.start, rows.end)
-            };
-            let end = self
-                .stage
-                .solve(problem, objective, held, &self.x, settings.max_iter);
+            let damping = self.free.level_damping(closed.as_ref(), k);
+            self.dampings[k] = damping;
+            let end = self.stage.solve(
+                problem,
+                level_objective(problem, k, damping),
+                held,
+                &self.x,
+                settings.max_iter,
+            );
             iterations = iterations.saturating_add(self.stage.iterations);
             match end {
                 StageEnd::Overflow => {
@@ -231,14 +241,18 @@ impl ExactLevels {
 
     /// Whether the rows `rows` hold exactly at `x` (to the stage tolerance).
     /// The report of `v`, another method's answer to every stage (all levels optimal).
+    /// `dampings` are the `lambda_k^2` its stages carried.
     pub(crate) fn report_of(
         &mut self,
         problem: &VelocityProblem,
         v: &DVector<f64>,
         closed: Option<SolveReport>,
         iterations: u32,
+        dampings: &[f64],
     ) -> SolveReport {
         let statuses = [LevelStatus::Optimal; crate::MAX_LEVELS];
+        let count = dampings.len().min(crate::MAX_LEVELS);
+        self.dampings[..count].copy_from_slice(&dampings[..count]);
         self.report(problem, v, closed, &statuses, iterations, true)
     }
 
@@ -269,7 +283,7 @@ impl ExactLevels {
                 .and_then(|c| c.levels.get(k).map(|l| l.projected_min_singular_value))
                 .unwrap_or(f64::NAN);
             level.status = status;
-            level.damping = level_damping(closed.as_ref(), k);
+            level.damping = self.dampings[k];
             damping = damping.max(level.damping);
             // What the level's optimum leaves of `J v = b`: the slack of the penalised form.
             level.slack_norm = residual;
@@ -316,6 +330,21 @@ pub(crate) fn level_damping(closed: Option<&SolveReport>, k: usize) -> f64 {
         .and_then(|c| c.levels.get(k).map(|l| l.damping))
         .filter(|d| d.is_finite() && *d > 0.0)
         .unwrap_or(0.0)
+}
+
+/// Level `k`'s stage objective: its rows, with `lambda^2 |v - v0|_M^2` when `damping` is positive.
+pub(crate) fn level_objective(problem: &VelocityProblem, k: usize, damping: f64) -> Objective<'_> {
+    let rows = problem.level_rows(k);
+    if damping > 0.0 {
+        Objective::DampedRows {
+            start: rows.start,
+            end: rows.end,
+            damping,
+            reference: problem.preferred.as_slice(),
+        }
+    } else {
+        Objective::Rows(rows.start, rows.end)
+    }
 }
 
 /// Whether `v` meets level `k` exactly: every row's residual within [`STAGE_TOLERANCE`] of
