@@ -48,8 +48,8 @@ pub use limits::{
 };
 #[cfg(feature = "collision")]
 pub use objectives::{
-    BodyRepulsion, BodyRepulsionConfig, DEFAULT_SIDE_HYSTERESIS, Distances, PlatformAvoidance,
-    PlatformAvoidanceConfig, SelfRepulsion, SelfRepulsionConfig,
+    BodyRepulsion, BodyRepulsionConfig, DEFAULT_SIDE_HYSTERESIS, DEFAULT_SIDE_SWITCH_TIME,
+    Distances, PlatformAvoidance, PlatformAvoidanceConfig, SelfRepulsion, SelfRepulsionConfig,
 };
 pub use objectives::{
     JointLimitAvoidance, JointLimitsConfig, ManipulabilityConfig, ManipulabilityGradient,

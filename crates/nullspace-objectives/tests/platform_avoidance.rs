@@ -46,12 +46,16 @@ fn an_obstacle_keeps_its_side_near_the_tools_line() {
     };
     let robot = akasha();
     let collision = collision_model(vec![Obstacle::vertical_cylinder("o", 0.8, 0.0, 0.1, 0.15)]);
-    let build = |hysteresis: f64| {
+    let build_with = |hysteresis: f64, switch_time: f64| {
         PlatformAvoidance::new(robot.as_ref(), &collision, distances, 0.5, 2.0)
             .unwrap()
             .with_side_hysteresis(hysteresis)
             .unwrap()
+            .with_side_switch_time(switch_time)
+            .unwrap()
     };
+    // The side switched at once, as the hysteresis alone.
+    let build = |hysteresis: f64| build_with(hysteresis, 0.0);
     // The tool is ahead of the base on its x axis: the base's y sets the obstacle's offset.
     let turns = |objective: &mut PlatformAvoidance, ys: &[f64]| -> Vec<f64> {
         ys.iter()
@@ -70,6 +74,8 @@ fn an_obstacle_keeps_its_side_near_the_tools_line() {
         0
     );
     assert_eq!(flips(&turns(&mut build(0.0), &wobble)), 19);
+    // The default switch time alone (no band) smooths the flips but does not remove them.
+    assert!(flips(&turns(&mut build_with(0.0, 0.5), &wobble)) < 19);
     // Across and back: one flip each way, at 5 cm beyond the line.
     let sweep: Vec<f64> = (-10..=10)
         .chain((-10..10).rev())
@@ -79,6 +85,21 @@ fn an_obstacle_keeps_its_side_near_the_tools_line() {
     let w = turns(&mut objective, &sweep);
     assert_eq!(flips(&w), 2, "{w:?}");
     assert!(w.iter().all(|x| *x != 0.0));
+    // With the default switch time (0.5 s, five of these 0.1 s steps) the turn ramps to the
+    // other side instead of stepping: the same two flips, the largest step a fraction.
+    let ramped = turns(&mut build_with(DEFAULT_SIDE_HYSTERESIS, 0.5), &sweep);
+    assert_eq!(flips(&ramped), 2, "{ramped:?}");
+    let largest = |w: &[f64]| {
+        w.windows(2)
+            .map(|p| (p[1] - p[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        largest(&ramped) < 0.3 * largest(&w),
+        "{} against {}",
+        largest(&ramped),
+        largest(&w)
+    );
     let bad = PlatformAvoidance::new(robot.as_ref(), &collision, distances, 0.5, 2.0)
         .unwrap()
         .with_side_hysteresis(f64::NAN);

@@ -13,7 +13,9 @@ mod self_repulsion;
 pub use joint_limits::{JointLimitAvoidance, JointLimitsConfig};
 pub use manipulability::{ManipulabilityConfig, ManipulabilityGradient};
 #[cfg(feature = "collision")]
-pub use platform::{DEFAULT_SIDE_HYSTERESIS, PlatformAvoidance, PlatformAvoidanceConfig};
+pub use platform::{
+    DEFAULT_SIDE_HYSTERESIS, DEFAULT_SIDE_SWITCH_TIME, PlatformAvoidance, PlatformAvoidanceConfig,
+};
 pub use posture::{Posture, PostureConfig, PostureTarget};
 #[cfg(feature = "collision")]
 pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, Distances};

@@ -31,8 +31,14 @@ pub struct PlatformAvoidance {
     linear_gain: f64,
     angular_gain: f64,
     side_hysteresis: f64,
+    side_switch_time: f64,
     /// The side each obstacle is passed on (+1 left of the tool, -1 right, 0 not yet seen).
     sides: Vec<f64>,
+    /// The side each obstacle's push uses, moving to `sides` over `side_switch_time` (`None`
+    /// before it is first seen).
+    pushes: Vec<Option<f64>>,
+    /// Whether an obstacle's push moved this step (an obstacle has one proximity per body).
+    moved: Vec<bool>,
 }
 
 impl PlatformAvoidance {
@@ -72,7 +78,10 @@ impl PlatformAvoidance {
             linear_gain,
             angular_gain,
             side_hysteresis: DEFAULT_SIDE_HYSTERESIS,
+            side_switch_time: DEFAULT_SIDE_SWITCH_TIME,
             sides: vec![0.0; collision.obstacles().len()],
+            pushes: vec![None; collision.obstacles().len()],
+            moved: vec![false; collision.obstacles().len()],
         })
     }
 
@@ -89,6 +98,43 @@ impl PlatformAvoidance {
         }
         self.side_hysteresis = hysteresis;
         Ok(self)
+    }
+
+    /// With an obstacle's push moving from one side to the other over `seconds` when the side
+    /// it is passed on changes (0: at once, as earlier versions did, a step of `2 k_w rho` in
+    /// the turn within one period).
+    pub fn with_side_switch_time(mut self, seconds: f64) -> Result<Self, ObjectiveError> {
+        if !(seconds.is_finite() && seconds >= 0.0) {
+            return Err(ObjectiveError::NonFinite {
+                objective: "objective `platform-avoidance`".into(),
+                field: "side_switch_time".into(),
+                value: seconds,
+            });
+        }
+        self.side_switch_time = seconds;
+        Ok(self)
+    }
+
+    /// The side obstacle `obstacle`'s push uses this step: `side` where it was first seen or
+    /// switches at once, else the last one moved toward `side` by `2 T0 / side_switch_time`.
+    fn push_side(&mut self, obstacle: usize, side: f64, period: f64) -> f64 {
+        let (Some(push), Some(moved)) =
+            (self.pushes.get_mut(obstacle), self.moved.get_mut(obstacle))
+        else {
+            return side;
+        };
+        let next = match *push {
+            None => side,
+            Some(last) if *moved => last,
+            Some(_) if self.side_switch_time <= 0.0 => side,
+            Some(last) => {
+                let step = 2.0 * period / self.side_switch_time;
+                last + (side - last).clamp(-step, step)
+            }
+        };
+        *moved = true;
+        *push = Some(next);
+        next
     }
 
     /// The side obstacle `obstacle` is passed on, its closest point `lateral` metres left of
@@ -111,6 +157,11 @@ impl PlatformAvoidance {
 /// speeds and periods, so that the turn cannot flip back and forth across the line.
 pub const DEFAULT_SIDE_HYSTERESIS: f64 = 0.05;
 
+/// The time (s) an obstacle's push takes to move from one side to the other when the side it
+/// is passed on changes (docs/motion.md): ten periods of 50 ms, so that the turn ramps instead
+/// of stepping by `2 k_w rho`.
+pub const DEFAULT_SIDE_SWITCH_TIME: f64 = 0.5;
+
 impl Objective for PlatformAvoidance {
     fn name(&self) -> &str {
         "platform-avoidance"
@@ -131,6 +182,7 @@ impl Objective for PlatformAvoidance {
         let heading = ctx.q()[2];
         let left = nalgebra::Vector3::new(-heading.sin(), heading.cos(), 0.0);
         let (mut forward, mut sideways, mut turn) = (0.0, 0.0, 0.0);
+        self.moved.fill(false);
         for p in collision
             .within(self.distances.influence)
             .filter(|p| collision.model.bodies()[p.body].on_platform)
@@ -141,6 +193,7 @@ impl Objective for PlatformAvoidance {
             let rho = self.distances.strength(p.distance);
             let lateral = (p.obstacle_point - tool).dot(&left);
             let side = self.side_of(p.obstacle, lateral);
+            let side = self.push_side(p.obstacle, side, ctx.period);
             forward -= self.linear_gain * rho * cos_b;
             sideways -= self.linear_gain * rho * side;
             turn -= self.angular_gain * rho * side * 0.5 * (1.0 + cos_b);
@@ -183,6 +236,14 @@ pub struct PlatformAvoidanceConfig {
     /// ([`DEFAULT_SIDE_HYSTERESIS`]; 0: re-decided every step, as in earlier versions).
     #[serde(default = "default_side_hysteresis")]
     pub side_hysteresis: f64,
+    /// Time (s) an obstacle's push takes to change sides ([`DEFAULT_SIDE_SWITCH_TIME`]; 0: at
+    /// once, as in earlier versions).
+    #[serde(default = "default_side_switch_time")]
+    pub side_switch_time: f64,
+}
+
+fn default_side_switch_time() -> f64 {
+    DEFAULT_SIDE_SWITCH_TIME
 }
 
 fn default_side_hysteresis() -> f64 {
@@ -207,7 +268,8 @@ impl crate::ObjectiveConfig for PlatformAvoidanceConfig {
                 self.linear_gain,
                 self.angular_gain,
             )?
-            .with_side_hysteresis(self.side_hysteresis)?,
+            .with_side_hysteresis(self.side_hysteresis)?
+            .with_side_switch_time(self.side_switch_time)?,
         ))
     }
 }
