@@ -23,6 +23,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+use serde_saphyr::Tagged;
 
 use crate::KinematicsError;
 use crate::robot::JointLimitUpdate;
@@ -32,24 +33,24 @@ use crate::robot::JointLimitUpdate;
 #[serde(deny_unknown_fields)]
 struct Ros2JointLimits {
     has_position_limits: Option<bool>,
-    min_position: Option<f64>,
-    max_position: Option<f64>,
+    min_position: Option<Tagged<f64>>,
+    max_position: Option<Tagged<f64>>,
     has_velocity_limits: Option<bool>,
-    max_velocity: Option<f64>,
+    max_velocity: Option<Tagged<f64>>,
     has_acceleration_limits: Option<bool>,
-    max_acceleration: Option<f64>,
+    max_acceleration: Option<Tagged<f64>>,
     has_deceleration_limits: Option<bool>,
-    max_deceleration: Option<f64>,
+    max_deceleration: Option<Tagged<f64>>,
     has_jerk_limits: Option<bool>,
-    max_jerk: Option<f64>,
+    max_jerk: Option<Tagged<f64>>,
     has_effort_limits: Option<bool>,
-    max_effort: Option<f64>,
+    max_effort: Option<Tagged<f64>>,
     angle_wraps: Option<bool>,
     has_soft_limits: Option<bool>,
-    k_position: Option<f64>,
-    k_velocity: Option<f64>,
-    soft_lower_limit: Option<f64>,
-    soft_upper_limit: Option<f64>,
+    k_position: Option<Tagged<f64>>,
+    k_velocity: Option<Tagged<f64>>,
+    soft_lower_limit: Option<Tagged<f64>>,
+    soft_upper_limit: Option<Tagged<f64>>,
 }
 
 /// The parameters of one ROS 2 node.
@@ -72,9 +73,9 @@ struct LimitsDocument {
     #[serde(default)]
     joint_limits: Option<BTreeMap<String, Ros2JointLimits>>,
     #[serde(default)]
-    default_velocity_scaling_factor: Option<f64>,
+    default_velocity_scaling_factor: Option<Tagged<f64>>,
     #[serde(default)]
-    default_acceleration_scaling_factor: Option<f64>,
+    default_acceleration_scaling_factor: Option<Tagged<f64>>,
     #[serde(flatten)]
     nodes: BTreeMap<String, NodeParameters>,
 }
@@ -157,6 +158,29 @@ impl JointLimitsFile {
 impl Ros2JointLimits {
     /// What this entry declares, checked: `Err((field, why))`.
     fn update(&self) -> Result<JointLimitUpdate, (&'static str, String)> {
+        let number = |field: &'static str,
+                      value: &Option<Tagged<f64>>|
+         -> Result<Option<f64>, (&'static str, String)> {
+            value
+                .as_ref()
+                .map(|Tagged(x, tag)| tagged_number(*x, tag.as_deref()).map_err(|why| (field, why)))
+                .transpose()
+        };
+        let min_position = number("min_position", &self.min_position)?;
+        let max_position = number("max_position", &self.max_position)?;
+        let max_velocity = number("max_velocity", &self.max_velocity)?;
+        let max_acceleration = number("max_acceleration", &self.max_acceleration)?;
+        let max_deceleration = number("max_deceleration", &self.max_deceleration)?;
+        let max_jerk = number("max_jerk", &self.max_jerk)?;
+        let max_effort = number("max_effort", &self.max_effort)?;
+        for (field, value) in [
+            ("k_position", &self.k_position),
+            ("k_velocity", &self.k_velocity),
+            ("soft_lower_limit", &self.soft_lower_limit),
+            ("soft_upper_limit", &self.soft_upper_limit),
+        ] {
+            number(field, value)?;
+        }
         let flagged = |flag: Option<bool>, field: &'static str, value: Option<f64>| {
             if flag != Some(true) {
                 return Ok(None);
@@ -177,8 +201,8 @@ impl Ros2JointLimits {
             (None, None)
         } else {
             (
-                flagged(self.has_position_limits, "min_position", self.min_position)?,
-                flagged(self.has_position_limits, "max_position", self.max_position)?,
+                flagged(self.has_position_limits, "min_position", min_position)?,
+                flagged(self.has_position_limits, "max_position", max_position)?,
             )
         };
         for (field, value) in [("min_position", lower), ("max_position", upper)] {
@@ -203,14 +227,14 @@ impl Ros2JointLimits {
         }
         let velocity = rate(
             "max_velocity",
-            flagged(self.has_velocity_limits, "max_velocity", self.max_velocity)?,
+            flagged(self.has_velocity_limits, "max_velocity", max_velocity)?,
         )?;
         let acceleration = rate(
             "max_acceleration",
             flagged(
                 self.has_acceleration_limits,
                 "max_acceleration",
-                self.max_acceleration,
+                max_acceleration,
             )?,
         )?;
         let deceleration = rate(
@@ -218,24 +242,18 @@ impl Ros2JointLimits {
             flagged(
                 self.has_deceleration_limits,
                 "max_deceleration",
-                self.max_deceleration,
+                max_deceleration,
             )?,
         )?;
         let jerk = rate(
             "max_jerk",
-            flagged(self.has_jerk_limits, "max_jerk", self.max_jerk)?,
+            flagged(self.has_jerk_limits, "max_jerk", max_jerk)?,
         )?;
         rate(
             "max_effort",
-            flagged(self.has_effort_limits, "max_effort", self.max_effort)?,
+            flagged(self.has_effort_limits, "max_effort", max_effort)?,
         )?;
-        let _ = (
-            self.has_soft_limits,
-            self.k_position,
-            self.k_velocity,
-            self.soft_lower_limit,
-            self.soft_upper_limit,
-        );
+        let _ = self.has_soft_limits;
         let acceleration = match (acceleration, deceleration) {
             (Some(a), Some(d)) => Some(a.min(d)),
             (a, d) => a.or(d),
@@ -247,5 +265,18 @@ impl Ros2JointLimits {
             acceleration,
             jerk,
         })
+    }
+}
+
+/// A number as xacro's YAML reader takes it: plain (or `!!float`, `!!int`), `!radians` as it
+/// is, `!degrees` converted to radians; any other tag is refused rather than read as radians.
+fn tagged_number(value: f64, tag: Option<&str>) -> Result<f64, String> {
+    match tag {
+        None | Some("!radians") => Ok(value),
+        Some(t) if t.starts_with("tag:yaml.org,2002:") || t.starts_with("!!") => Ok(value),
+        Some("!degrees") => Ok(value.to_radians()),
+        Some(other) => Err(format!(
+            "has the tag `{other}`, which is not read (`!degrees` and `!radians` are)"
+        )),
     }
 }

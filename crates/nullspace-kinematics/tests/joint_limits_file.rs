@@ -196,3 +196,28 @@ fn a_file_reads_on_its_own() {
     assert!(JointLimitsFile::read("/dev/zero").is_err());
     assert!(JointLimitsFile::read("/nonexistent/limits.yaml").is_err());
 }
+
+#[test]
+fn degrees_are_read_as_xacro_reads_them_and_other_tags_are_refused() {
+    // The layout of ur_description's files: angles tagged `!degrees`, as xacro reads them.
+    let text = "joint_limits:\n  panda_joint4:\n    has_position_limits: true\n    \
+                min_position: !degrees -170\n    max_position: !degrees -5.0\n    \
+                has_velocity_limits: true\n    max_velocity: !degrees 180.0\n    \
+                has_acceleration_limits: false\n    max_acceleration: !radians 0\n";
+    let joint4 = JointLimitsFile::parse(Path::new("x.yaml"), text)
+        .unwrap()
+        .joints["panda_joint4"];
+    let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-12;
+    assert!(close(joint4.lower, -170f64.to_radians()));
+    assert!(close(joint4.upper, -5f64.to_radians()));
+    assert!(close(joint4.velocity, std::f64::consts::PI), "{joint4:?}");
+    assert_eq!(joint4.acceleration, None);
+    let grads = text.replace("!degrees 180.0", "!grads 200.0");
+    let err = JointLimitsFile::parse(Path::new("x.yaml"), &grads)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("panda_joint4.max_velocity") && err.contains("`!grads`"),
+        "{err}"
+    );
+}
