@@ -18,24 +18,52 @@ use levels_support::{Rng, Verdict, lexicographic, random_problem};
 /// The comparison tolerance of a level's residual, relative to `1 + |b_k|`: the reference is
 /// accurate to about that (Clarabel at 1e-10, or its reduced tolerance when almost solved).
 const TOLERANCE: f64 = 1e-6;
+/// The same at and below a damped level: a damped stage's optimum is flat to second order, so
+/// the reference's accuracy in its objective (1e-10) places its command only to about 1e-5, and
+/// the levels below, held on what it reached, inherit that.
+const DAMPED_TOLERANCE: f64 = 1e-5;
 
 /// Ours (`v`, exact to rounding) against the reference (`w`, exact to Clarabel's accuracy),
 /// level by level: ours is better at the first level where it is lower by more than rounding
 /// (1e-9 of the level's scale; the reference may trade a little of a level for a lower one),
 /// worse where it is higher by more than the reference's accuracy ([`TOLERANCE`]); levels
-/// between tie, and then the distance to `v0` decides.
-fn against_reference(p: &VelocityProblem, v: &DVector<f64>, w: &DVector<f64>) -> Verdict {
+/// between tie, and then the distance to `v0` decides. A damped level (`damping[k]`, its
+/// `lambda^2`) is compared by what its stage minimises, `|W^(1/2) (J_k v - b_k)|^2 + lambda^2
+/// |v - v0|_M^2`: its residual alone may trade against the distance to `v0` within tolerance.
+fn against_reference(
+    p: &VelocityProblem,
+    v: &DVector<f64>,
+    w: &DVector<f64>,
+    damping: &[f64],
+) -> Verdict {
+    let mut tolerance = TOLERANCE;
     for k in 0..p.level_count() {
-        let (ours, b) = levels_support::level_residual(p, k, v);
-        let (theirs, _) = levels_support::level_residual(p, k, w);
+        let lambda2 = damping.get(k).copied().unwrap_or(0.0);
+        if lambda2 > 0.0 {
+            tolerance = DAMPED_TOLERANCE;
+        }
+        let (ours, b) = stage_objective(p, k, v, lambda2);
+        let (theirs, _) = stage_objective(p, k, w, lambda2);
         if ours < theirs - 1e-9 * (1.0 + b) {
             return Verdict::Better;
         }
-        if ours > theirs + TOLERANCE * (1.0 + b) {
+        if ours > theirs + tolerance * (1.0 + b) {
             return Verdict::Worse;
         }
     }
-    lexicographic(p, v, w, TOLERANCE)
+    lexicographic(p, v, w, tolerance)
+}
+
+/// The square root of level `k`'s stage objective at `x`, and `|b_k|`.
+fn stage_objective(p: &VelocityProblem, k: usize, x: &DVector<f64>, lambda2: f64) -> (f64, f64) {
+    let (residual, b) = levels_support::level_residual(p, k, x);
+    if lambda2 <= 0.0 {
+        return (residual, b);
+    }
+    let distance: f64 = (0..x.len())
+        .map(|j| p.weights[j] * (x[j] - p.preferred[j]).powi(2))
+        .sum();
+    ((residual * residual + lambda2 * distance).sqrt(), b)
 }
 
 struct Tally {
@@ -109,14 +137,16 @@ fn run_with(
             continue;
         };
         tally.compared += 1;
-        match against_reference(&p, &v, &w) {
+        match against_reference(&p, &v, &w, &damping) {
             Verdict::Worse => {
                 let levels: Vec<String> = (0..p.level_count())
                     .map(|k| {
-                        let (ours, b) = levels_support::level_residual(&p, k, &v);
-                        let (theirs, _) = levels_support::level_residual(&p, k, &w);
+                        let lambda2 = damping.get(k).copied().unwrap_or(0.0);
+                        let (ours, b) = stage_objective(&p, k, &v, lambda2);
+                        let (theirs, _) = stage_objective(&p, k, &w, lambda2);
                         format!(
-                            "level {}: ours {ours:.9}, reference {theirs:.9} (|b| {b:.3})",
+                            "level {}: ours {ours:.9}, reference {theirs:.9} (|b| {b:.3}, \
+                             lambda^2 {lambda2:.2e})",
                             k + 1
                         )
                     })
