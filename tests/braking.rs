@@ -9,10 +9,27 @@ mod support;
 
 use nullspace_kinematics::KinematicModel;
 use nullspace_objectives::braking_speed;
-use robot_stacks::{Rng, scenario_per_step, stacks, targets};
+use robot_stacks::{Rng, initial_q, scenario_per_step, stacks, targets};
 
 /// Runs per stack and steps per run (`NULLSPACE_BRAKING_RUNS` raises the runs).
 const STEPS: usize = 40;
+
+/// `count` rate limits drawn in `lo..hi`, with three decimals so that a scenario's table
+/// reads them back exactly.
+fn draw_rates(rng: &mut Rng, count: usize, lo: f64, hi: f64) -> Vec<f64> {
+    (0..count)
+        .map(|_| (rng.uniform(lo, hi) * 1e3).round() / 1e3)
+        .collect()
+}
+
+/// A `[limits.*]` table of `values` by input name.
+fn rate_table(names: &[String], values: &[f64]) -> String {
+    names
+        .iter()
+        .zip(values)
+        .map(|(n, x)| format!("{n} = {x:.3}\n"))
+        .collect()
+}
 
 #[test]
 fn limits_stay_feasible_with_acceleration_limits() {
@@ -24,29 +41,17 @@ fn limits_stay_feasible_with_acceleration_limits() {
     let (mut total, mut steps, mut braked) = (0, 0, 0);
     let mut failures = Vec::new();
     for (robot, text) in stacks(&mut rng) {
-        let q0 = match robot {
-            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
-            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
-            _ => {
-                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
-            }
-        };
+        let q0 = initial_q(robot);
         // Build once to read the input names, then with a limit on every input.
         let header = "duration = 1\nperiod = 0.05\nsolver = \"qp\"\n";
         let plain = format!("{header}{text}\n[initial]\nq = {q0}\n");
         let (_dir, scenario) = scenario_per_step(robot, &plain);
         let names = scenario.robot.input_names().to_vec();
-        // Written with three decimals, read back exactly.
-        let accelerations: Vec<f64> = names
-            .iter()
-            .map(|_| (rng.uniform(1.0, 20.0) * 1e3).round() / 1e3)
-            .collect();
-        let table: Vec<String> = names
-            .iter()
-            .zip(&accelerations)
-            .map(|(n, a)| format!("{n} = {a:.3}"))
-            .collect();
-        let full = format!("{plain}\n[limits.acceleration]\n{}\n", table.join("\n"));
+        let accelerations = draw_rates(&mut rng, names.len(), 1.0, 20.0);
+        let full = format!(
+            "{plain}\n[limits.acceleration]\n{}",
+            rate_table(&names, &accelerations)
+        );
         let (_dir, scenario) = scenario_per_step(robot, &full);
         for _ in 0..runs {
             let mut controller = scenario.assemble().unwrap().controller;
@@ -155,36 +160,17 @@ fn jerk_limits_yield_only_to_position_and_velocity_limits() {
     let (mut steps, mut jerk_held, mut on_position, mut on_velocity) = (0, 0, 0, 0);
     let mut failures = Vec::new();
     for (robot, text) in stacks(&mut rng) {
-        let q0 = match robot {
-            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
-            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
-            _ => {
-                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
-            }
-        };
+        let q0 = initial_q(robot);
         let header = format!("duration = 1\nperiod = {period}\nsolver = \"qp\"\n");
         let plain = format!("{header}{text}\n[initial]\nq = {q0}\n");
         let (_dir, scenario) = scenario_per_step(robot, &plain);
         let names = scenario.robot.input_names().to_vec();
-        let mut draw = |lo: f64, hi: f64| -> Vec<f64> {
-            names
-                .iter()
-                .map(|_| (rng.uniform(lo, hi) * 1e3).round() / 1e3)
-                .collect()
-        };
-        let accelerations = draw(1.0, 20.0);
-        let jerks = draw(20.0, 400.0);
-        let table = |values: &[f64]| -> String {
-            names
-                .iter()
-                .zip(values)
-                .map(|(n, x)| format!("{n} = {x:.3}\n"))
-                .collect()
-        };
+        let accelerations = draw_rates(&mut rng, names.len(), 1.0, 20.0);
+        let jerks = draw_rates(&mut rng, names.len(), 20.0, 400.0);
         let full = format!(
             "{plain}\n[limits.acceleration]\n{}\n[limits.jerk]\n{}",
-            table(&accelerations),
-            table(&jerks)
+            rate_table(&names, &accelerations),
+            rate_table(&names, &jerks)
         );
         let (_dir, scenario) = scenario_per_step(robot, &full);
         for _ in 0..runs {

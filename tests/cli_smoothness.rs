@@ -9,25 +9,13 @@ use std::fs;
 
 use serde_json::Value;
 
-use support::nullspace;
+use support::run_scenario;
 
 /// `summary.json` and the commands of each input (by name) of a run of `scenario`.
 fn run(scenario: &str, solver: &str, sets: &[&str]) -> (Value, Vec<(String, Vec<f64>)>, f64) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let mut args = vec![
-        "run",
-        scenario,
-        "--solver",
-        solver,
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    for set in sets {
-        args.extend(["--set", set]);
-    }
-    let printed = nullspace(&args);
+    let printed = run_scenario(scenario, solver, sets, &out);
     assert!(printed.contains("  smoothness       "), "{printed}");
     let summary: Value =
         serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

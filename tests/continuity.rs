@@ -10,7 +10,7 @@ mod robot_stacks;
 mod support;
 
 use nullspace_control::TrackingController;
-use robot_stacks::{Rng, scenario_per_step, stacks, targets};
+use robot_stacks::{Rng, initial_q, scenario_per_step, stacks, targets};
 
 /// The documented bounds on `|v(q + d) - v(q)|_inf / (|d|_inf (1 + |b|_inf))`, `b` the task
 /// velocity the command answers (docs/motion.md): the QP's command is held by the limits
@@ -75,13 +75,7 @@ fn run(solver: &str, single: bool, tally: &mut Tally) {
             text
         };
         let header = format!("duration = 1\nperiod = 0.05\nsolver = \"{solver}\"\n");
-        let q0 = match robot {
-            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
-            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
-            _ => {
-                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
-            }
-        };
+        let q0 = initial_q(robot);
         let full = format!("{header}{text}\n[initial]\nq = {q0}\n");
         let (_dir, scenario) = scenario_per_step(robot, &full);
         let mut controller = scenario.assemble().unwrap().controller;

@@ -14,7 +14,7 @@ use nalgebra::DVector;
 use nullspace_cli::scenario::Scenario;
 use nullspace_kinematics::KinematicModel;
 use nullspace_solvers::{LevelStatus, SolveReport, VelocityProblem};
-use robot_stacks::{Rng, scenario_per_step, stacks, targets};
+use robot_stacks::{Rng, initial_q, scenario_per_step, stacks, targets};
 use support::ROOT;
 
 /// Loads a scenario written in `text` (its `robot` relative to `robots/<robot>/`).
@@ -142,13 +142,7 @@ fn every_level_of_robot_stacks_is_at_its_exact_optimum() {
     let mut failures = Vec::new();
     for (robot, text) in stacks(&mut rng) {
         let header = "duration = 1\nperiod = 0.05\nsolver = \"qp\"\n";
-        let q0 = match robot {
-            "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
-            "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
-            _ => {
-                "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
-            }
-        };
+        let q0 = initial_q(robot);
         let full = format!("{header}{text}\n[initial]\nq = {q0}\n");
         let (_dir, scenario) = scenario_per_step(robot, &full);
         let mut controller = scenario.assemble().unwrap().controller;

@@ -163,6 +163,18 @@ pub fn targets(
 }
 
 /// A scenario for a controller driven by the test (targets with each step).
+/// The starting coordinates of each robot's stacks (a scenario's `[initial] q`): AKASHA in
+/// experiment 1's posture, the Pandas in their ready posture.
+pub fn initial_q(robot: &str) -> &'static str {
+    match robot {
+        "akasha" => "[0, 0, 0, 0, 1.0, -0.5]",
+        "omni-panda" => "[0, 0, 0, 0, -0.78, 0, -2.35, 0, 1.57, 0.78]",
+        _ => {
+            "[0, 0, 0, 0.282, 0.838, -0.319, -1.973, -0.993, 2.469, 0.165, -0.282, 0.838, 0.319, -1.973, 0.993, 2.469, -0.165]"
+        }
+    }
+}
+
 pub fn scenario_per_step(robot: &str, text: &str) -> (tempfile::TempDir, Scenario) {
     let dir = tempfile::tempdir().unwrap();
     let manifest: PathBuf = Path::new(ROOT)

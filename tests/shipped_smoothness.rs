@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use support::nullspace;
+use support::run_scenario;
 
 /// Scenarios whose commands still chatter, with `(solver, reversals, oscillations)`: the
 /// reason is in docs/motion.md, below its table.
@@ -42,15 +42,7 @@ fn shipped_scenarios() -> Vec<String> {
 fn summary(scenario: &str, solver: &str) -> Value {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    nullspace(&[
-        "run",
-        scenario,
-        "--solver",
-        solver,
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    run_scenario(scenario, solver, &[], &out);
     serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
 

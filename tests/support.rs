@@ -21,3 +21,22 @@ pub fn nullspace(args: &[&str]) -> String {
     );
     String::from_utf8(output.stdout).unwrap()
 }
+
+/// `nullspace run SCENARIO --solver SOLVER --no-plots --out OUT` with each of `sets` as a
+/// `--set`: the printed summary (`OUT` then holds `summary.json` and `trajectory.csv`).
+pub fn run_scenario(scenario: &str, solver: &str, sets: &[&str], out: &std::path::Path) -> String {
+    let out = out.to_str().unwrap();
+    let mut args = vec![
+        "run",
+        scenario,
+        "--solver",
+        solver,
+        "--no-plots",
+        "--out",
+        out,
+    ];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    nullspace(&args)
+}

@@ -165,12 +165,11 @@ impl TrackingController {
         if let Some(wheels) = WheelSpeedLimit::of_model(controller.model.as_ref()) {
             controller.add_limit(Box::new(wheels))?;
         }
-        // After the velocity and position limits, which the acceleration band yields to.
+        // The rate bands take their tier after the limits that protect the robot.
         if let Some(limits) = controller.model.acceleration_limits() {
             let limit = AccelerationLimit::new(limits)?;
             controller.add_limit(Box::new(limit))?;
         }
-        // After the acceleration band, which the jerk band yields to in turn.
         if let Some(limits) = controller.model.jerk_limits() {
             let limit = JerkLimit::new(limits)?;
             controller.add_limit(Box::new(limit))?;
@@ -257,15 +256,21 @@ impl TrackingController {
     }
 
     /// Adds a limit (a box the QP enforces, and/or rows; the closed form reports what it
-    /// breaks). The problem grows by its `rows()` rows here, once.
+    /// breaks) after the others of its [`Limit::tier`] and before those of higher tiers, which
+    /// give way to it. The problem grows by its `rows()` rows here, once.
     pub fn add_limit(&mut self, limit: Box<dyn Limit>) -> Result<(), ControlError> {
         self.require_collision(limit.name(), limit.collision_reach())?;
+        let slot = self
+            .limits
+            .iter()
+            .position(|l| l.limit.tier() > limit.tier())
+            .unwrap_or(self.limits.len());
         let block = LimitBlock {
             rows: DMatrix::zeros(limit.rows(), self.model.nv()),
             bounds: DVector::zeros(limit.rows()),
             limit,
         };
-        self.limits.push(block);
+        self.limits.insert(slot, block);
         self.resize_rows()
     }
 
@@ -307,13 +312,7 @@ impl TrackingController {
     /// Sets acceleration limits `|v_i(k) - v_i(k-1)| <= amax_i T0` (one per input; `inf` for
     /// none), for drives that cannot jump. The command before the first step is zero.
     pub fn set_acceleration_limits(&mut self, limits: &[f64]) -> Result<(), ControlError> {
-        if limits.len() != self.model.nv() {
-            return Err(ControlError::InvalidParameter {
-                field: "acceleration limits (count)",
-                value: limits.len() as f64,
-                expected: "one limit per input",
-            });
-        }
+        self.check_one_per_input(limits, "acceleration limits (count)")?;
         self.set_limit(Box::new(AccelerationLimit::new(limits)?))
     }
 
@@ -321,20 +320,25 @@ impl TrackingController {
     /// `inf` for none), after the acceleration limits, which they yield to. The commands
     /// before the first step are zero.
     pub fn set_jerk_limits(&mut self, limits: &[f64]) -> Result<(), ControlError> {
-        if limits.len() != self.model.nv() {
-            return Err(ControlError::InvalidParameter {
-                field: "jerk limits (count)",
-                value: limits.len() as f64,
-                expected: "one limit per input",
-            });
-        }
+        self.check_one_per_input(limits, "jerk limits (count)")?;
         self.set_limit(Box::new(JerkLimit::new(limits)?))
     }
 
+    fn check_one_per_input(&self, limits: &[f64], field: &'static str) -> Result<(), ControlError> {
+        if limits.len() == self.model.nv() {
+            return Ok(());
+        }
+        Err(ControlError::InvalidParameter {
+            field,
+            value: limits.len() as f64,
+            expected: "one limit per input",
+        })
+    }
+
     /// Replaces the installed limit with the same [`Limit::name`] (e.g. the default
-    /// `"position"` limit), keeping its place, or adds `limit` after the others. Limits that
-    /// yield to others (the acceleration band yields to the velocity and position limits) are
-    /// therefore set after them, as `new` installs those first.
+    /// `"position"` limit), keeping its place, or adds it as [`add_limit`](Self::add_limit)
+    /// does, by its [`Limit::tier`]: the acceleration and jerk bands give way to the limits that
+    /// protect the robot whenever those are added.
     pub fn set_limit(&mut self, limit: Box<dyn Limit>) -> Result<(), ControlError> {
         match self
             .limits
@@ -349,23 +353,6 @@ impl TrackingController {
                     limit,
                 };
                 self.resize_rows()
-            }
-            // The acceleration band goes before a jerk band already there, which yields to it.
-            None if limit.name() == "acceleration" => {
-                match self.limits.iter().position(|l| l.limit.name() == "jerk") {
-                    Some(slot) => {
-                        self.limits.insert(
-                            slot,
-                            LimitBlock {
-                                rows: DMatrix::zeros(limit.rows(), self.model.nv()),
-                                bounds: DVector::zeros(limit.rows()),
-                                limit,
-                            },
-                        );
-                        self.resize_rows()
-                    }
-                    None => self.add_limit(limit),
-                }
             }
             None => self.add_limit(limit),
         }
@@ -511,6 +498,27 @@ mod tests {
             "{err}"
         );
         assert!(err.to_string().contains("u, w, q1, q2, q3"), "{err}");
+    }
+
+    /// The rate bands give way to the limits that protect the robot whatever the order they
+    /// are added in: the box is tightened tier by tier.
+    #[test]
+    fn limits_are_tightened_tier_by_tier() {
+        let task = Task::new(TaskKind::Position, &[0.9]).unwrap();
+        let solver = Box::new(PseudoInverse::default());
+        let mut controller =
+            TrackingController::new(Arc::new(AkashaModel::default()), task, 0.1, solver).unwrap();
+        controller.set_jerk_limits(&[50.0; 5]).unwrap();
+        controller.set_acceleration_limits(&[5.0; 5]).unwrap();
+        controller
+            .set_limit(Box::new(PositionLimit::new(0.5).unwrap()))
+            .unwrap();
+        controller.add_limit(Box::new(VelocityLimit)).unwrap();
+        let names: Vec<&str> = controller.limits.iter().map(|l| l.limit.name()).collect();
+        assert_eq!(
+            names,
+            ["velocity", "position", "velocity", "acceleration", "jerk"]
+        );
     }
 
     #[test]

@@ -46,6 +46,8 @@ struct Ros2JointLimits {
     has_effort_limits: Option<bool>,
     max_effort: Option<Tagged<f64>>,
     angle_wraps: Option<bool>,
+    /// Read so that the file's own keys are accepted; soft limits are not used.
+    #[allow(dead_code)]
     has_soft_limits: Option<bool>,
     k_position: Option<Tagged<f64>>,
     k_velocity: Option<Tagged<f64>>,
@@ -72,9 +74,12 @@ struct LimitsSection {
 struct LimitsDocument {
     #[serde(default)]
     joint_limits: Option<BTreeMap<String, Ros2JointLimits>>,
+    /// MoveIt's scaling factors: accepted, not used.
     #[serde(default)]
+    #[allow(dead_code)]
     default_velocity_scaling_factor: Option<Tagged<f64>>,
     #[serde(default)]
+    #[allow(dead_code)]
     default_acceleration_scaling_factor: Option<Tagged<f64>>,
     #[serde(flatten)]
     nodes: BTreeMap<String, NodeParameters>,
@@ -111,10 +116,6 @@ impl JointLimitsFile {
                 first.strip_prefix("error: ").unwrap_or(first),
             ))
         })?;
-        let _ = (
-            document.default_velocity_scaling_factor,
-            document.default_acceleration_scaling_factor,
-        );
         let mut sections: Vec<(String, BTreeMap<String, Ros2JointLimits>)> = Vec::new();
         if let Some(limits) = document.joint_limits {
             sections.push(("joint_limits".into(), limits));
@@ -253,7 +254,6 @@ impl Ros2JointLimits {
             "max_effort",
             flagged(self.has_effort_limits, "max_effort", max_effort)?,
         )?;
-        let _ = self.has_soft_limits;
         let acceleration = match (acceleration, deceleration) {
             (Some(a), Some(d)) => Some(a.min(d)),
             (a, d) => a.or(d),

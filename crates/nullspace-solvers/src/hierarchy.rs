@@ -82,6 +82,7 @@ impl Hierarchy {
         }
     }
 
+    #[cfg(feature = "qp")]
     /// [`Hierarchy::solve`] with each input's column scaled by `column_scales` (in `[0, 1]`):
     /// the levels' projected singular values and dampings over the inputs as far as they are
     /// left to the levels, e.g. by the limits.

@@ -105,7 +105,7 @@ impl LimitConfig for AccelerationLimitConfig {
 /// [`StepContext::previous_command`], and, on arm joints, the speed from which the joint can
 /// still brake before its position limits at `amax` ([`braking_speed`]). Where the band misses the box so far (which the velocity
 /// and position limits set), those limits win (they protect the robot; the band only smooths)
-/// and the bound nearest the band is used. Add it after them.
+/// and the bound nearest the band is used: its [`tier`](Limit::tier), 1, puts it after them.
 #[derive(Debug, Clone)]
 pub struct AccelerationLimit {
     limits: DVector<f64>,
@@ -114,16 +114,8 @@ pub struct AccelerationLimit {
 impl AccelerationLimit {
     /// Limits `amax_i` per input (`inf` for none), each positive.
     pub fn new(limits: &[f64]) -> Result<Self, ObjectiveError> {
-        if let Some(&a) = limits.iter().find(|a| a.is_nan() || **a <= 0.0) {
-            return Err(ObjectiveError::InvalidParameter {
-                objective: "acceleration limit".into(),
-                field: "acceleration limit".into(),
-                value: a,
-                expected: "limits must be positive (or inf)",
-            });
-        }
         Ok(AccelerationLimit {
-            limits: DVector::from_column_slice(limits),
+            limits: super::check_rates(limits, "acceleration limit")?,
         })
     }
 }
@@ -212,6 +204,10 @@ impl Limit for AccelerationLimit {
         "acceleration"
     }
 
+    fn tier(&self) -> u8 {
+        1
+    }
+
     fn tighten(
         &mut self,
         ctx: &StepContext<'_>,
@@ -223,15 +219,7 @@ impl Limit for AccelerationLimit {
         for i in 0..lower.len() {
             let reach = self.limits[i] * ctx.period;
             let (band_lo, band_hi) = (previous[i] - reach, previous[i] + reach);
-            let (lo, hi) = (lower[i], upper[i]);
-            if band_lo <= hi && band_hi >= lo {
-                lower[i] = lo.max(band_lo);
-                upper[i] = hi.min(band_hi);
-            } else if band_hi < lo {
-                upper[i] = lo;
-            } else {
-                lower[i] = hi;
-            }
+            super::narrow_to_band(&mut lower[i], &mut upper[i], band_lo, band_hi);
         }
         Ok(())
     }

@@ -31,7 +31,7 @@ impl LimitConfig for JerkLimitConfig {
 /// bounded by the one from which it can still be brought to zero before the limit at `jmax`
 /// ([`braking_speed`] one derivative up). Where the band misses the box so far (velocity,
 /// position and acceleration limits), the box wins and the bound nearest the band is used:
-/// add it after them.
+/// its [`tier`](Limit::tier), 2, puts it after them.
 #[derive(Debug, Clone)]
 pub struct JerkLimit {
     limits: DVector<f64>,
@@ -40,16 +40,8 @@ pub struct JerkLimit {
 impl JerkLimit {
     /// Limits `jmax_i` per input (`inf` for none), each positive.
     pub fn new(limits: &[f64]) -> Result<Self, ObjectiveError> {
-        if let Some(&j) = limits.iter().find(|j| j.is_nan() || **j <= 0.0) {
-            return Err(ObjectiveError::InvalidParameter {
-                objective: "jerk limit".into(),
-                field: "jerk limit".into(),
-                value: j,
-                expected: "limits must be positive (or inf)",
-            });
-        }
         Ok(JerkLimit {
-            limits: DVector::from_column_slice(limits),
+            limits: super::check_rates(limits, "jerk limit")?,
         })
     }
 }
@@ -57,6 +49,10 @@ impl JerkLimit {
 impl Limit for JerkLimit {
     fn name(&self) -> &str {
         "jerk"
+    }
+
+    fn tier(&self) -> u8 {
+        2
     }
 
     fn tighten(
@@ -85,15 +81,7 @@ impl Limit for JerkLimit {
             let down = v1[i] - t * braking_speed(vmax + v1[i], j, t);
             let band_lo = (extrapolated - reach).max(down.min(extrapolated + reach));
             let band_hi = (extrapolated + reach).min(up.max(band_lo));
-            let (lo, hi) = (lower[i], upper[i]);
-            if band_lo <= hi && band_hi >= lo {
-                lower[i] = lo.max(band_lo);
-                upper[i] = hi.min(band_hi);
-            } else if band_hi < lo {
-                upper[i] = lo;
-            } else {
-                lower[i] = hi;
-            }
+            super::narrow_to_band(&mut lower[i], &mut upper[i], band_lo, band_hi);
         }
         Ok(())
     }

@@ -41,6 +41,34 @@ crate::config::limit_registry! {
 
 use crate::{ObjectiveError, StepContext};
 
+/// Narrows `lower..=upper` (one input's box so far) to the band `band_lo..=band_hi` of a limit
+/// of a higher [`tier`](Limit::tier): where the band misses the box, the box wins and the
+/// bound nearest the band is used.
+pub(crate) fn narrow_to_band(lower: &mut f64, upper: &mut f64, band_lo: f64, band_hi: f64) {
+    let (lo, hi) = (*lower, *upper);
+    if band_lo <= hi && band_hi >= lo {
+        *lower = lo.max(band_lo);
+        *upper = hi.min(band_hi);
+    } else if band_hi < lo {
+        *upper = lo;
+    } else {
+        *lower = hi;
+    }
+}
+
+/// Checks per-input rate limits (`inf` for none): each positive; `what` names them in errors.
+pub(crate) fn check_rates(limits: &[f64], what: &str) -> Result<DVector<f64>, ObjectiveError> {
+    if let Some(&r) = limits.iter().find(|r| r.is_nan() || **r <= 0.0) {
+        return Err(ObjectiveError::InvalidParameter {
+            objective: what.into(),
+            field: what.into(),
+            value: r,
+            expected: "limits must be positive (or inf)",
+        });
+    }
+    Ok(DVector::from_column_slice(limits))
+}
+
 /// A limit on the inputs of one step.
 ///
 /// The controller starts each step from the unbounded box and lets every limit tighten it in
@@ -51,6 +79,15 @@ use crate::{ObjectiveError, StepContext};
 pub trait Limit: Send {
     /// A short name for logs and errors.
     fn name(&self) -> &str;
+
+    /// Which tier of the box this limit tightens: 0 (the default) for a limit that protects
+    /// the robot (velocity, position, wheel speeds, rows), higher for a band that only smooths
+    /// and gives way to every lower tier where they conflict (1 the acceleration band, 2 the
+    /// jerk band). The controller tightens the box tier by tier, in the order limits were
+    /// added within a tier.
+    fn tier(&self) -> u8 {
+        0
+    }
 
     /// How far (m) this limit needs collision proximities, if it reads them.
     fn collision_reach(&self) -> Option<f64> {
