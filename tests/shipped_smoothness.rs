@@ -1,7 +1,6 @@
 //! Every shipped scenario, both solvers, against docs/motion.md's smoothness measures: the QP's
 //! commands never reverse or oscillate and keep every acceleration and jerk limit the robot
-//! declares; the closed form's (which holds no limit) do not reverse or oscillate either. The
-//! case still open is listed with its counts, so that any change to them shows here.
+//! declares; the closed form's (which holds no limit) do not reverse or oscillate either.
 
 mod support;
 
@@ -11,13 +10,6 @@ use std::path::Path;
 use serde_json::Value;
 
 use support::run_scenario;
-
-/// Scenarios whose commands still chatter, with `(solver, reversals, oscillations)`: the
-/// reason is in docs/motion.md, below its table.
-const OPEN: &[(&str, &str, u64, u64)] = &[
-    // The torso driven past its position limit (the closed form holds none), then back.
-    ("tiago-like/shelf", "pseudo-inverse", 1, 0),
-];
 
 fn shipped_scenarios() -> Vec<String> {
     let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
@@ -70,13 +62,9 @@ fn no_shipped_scenario_chatters_or_breaks_an_acceleration_limit() {
                 worst["reversals"].as_u64().unwrap(),
                 worst["oscillations"].as_u64().unwrap(),
             );
-            let expected = OPEN
-                .iter()
-                .find(|(s, v, _, _)| *s == name && *v == solver)
-                .map_or((0, 0), |&(_, _, r, o)| (r, o));
-            if counts != expected {
+            if counts != (0, 0) {
                 failures.push(format!(
-                    "{name} {solver}: {} reversals, {} oscillations (expected {expected:?})",
+                    "{name} {solver}: {} reversals, {} oscillations",
                     counts.0, counts.1
                 ));
             }

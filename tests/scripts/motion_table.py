@@ -4,7 +4,8 @@
 "before" is the behaviour the motion issue started from, rerun with the options that keep it:
 the QP's slack-penalised levels (`qp.formulation = "penalised"`), each platform avoidance's
 side re-decided every step and switched at once (`side_hysteresis = 0`, `side_switch_time =
-0`), and no acceleration or jerk limits but
+0`), each repulsion pushing at the closest points (`witness_spread = 0`), and no
+acceleration or jerk limits but
 the TIAGo-like base's (`[limits.acceleration]` with only its base, `[limits.jerk] enabled =
 false`). "after" is every default. The closed form has no levels and no limits, so its rows
 differ only through the avoidance and its reports.
@@ -40,6 +41,8 @@ def before_sets(scenario: pathlib.Path) -> list[str]:
         if objective.get("kind") == "platform-avoidance":
             sets.append(f"objectives.{i}.side_hysteresis=0")
             sets.append(f"objectives.{i}.side_switch_time=0")
+        if objective.get("kind") in ("body-repulsion", "self-repulsion"):
+            sets.append(f"objectives.{i}.witness_spread=0")
     return sets
 
 

@@ -34,6 +34,7 @@ pub mod tasks;
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, HullInfo, Obstacle, ObstacleConfig,
     ObstacleShape, Proximity, SelfClearance, SelfPair, SelfPairs, SelfProximity, THICKENING,
+    WitnessScratch,
 };
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;
@@ -49,7 +50,8 @@ pub use limits::{
 #[cfg(feature = "collision")]
 pub use objectives::{
     BodyRepulsion, BodyRepulsionConfig, DEFAULT_SIDE_HYSTERESIS, DEFAULT_SIDE_SWITCH_TIME,
-    Distances, PlatformAvoidance, PlatformAvoidanceConfig, SelfRepulsion, SelfRepulsionConfig,
+    DEFAULT_WITNESS_SPREAD, Distances, PlatformAvoidance, PlatformAvoidanceConfig, SelfRepulsion,
+    SelfRepulsionConfig,
 };
 pub use objectives::{
     JointLimitAvoidance, JointLimitsConfig, ManipulabilityConfig, ManipulabilityGradient,

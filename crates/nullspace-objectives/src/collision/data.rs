@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Matrix6xX};
 use nullspace_kinematics::Configuration;
 
-use super::{CollisionModel, Proximity, SelfProximity};
+use super::{CollisionModel, Proximity, SelfProximity, WitnessScratch};
 
 /// The proximities of the robot's bodies to the obstacles and to each other (its
 /// self-collision pairs) at one configuration, looked up to a reach fixed when the data is
@@ -154,6 +154,42 @@ impl<'a> CollisionView<'a> {
             jacobian,
             out,
         );
+    }
+
+    /// [`CollisionModel::spread_witness`] at the configuration of `config`.
+    pub fn spread_witness(
+        &self,
+        config: &Configuration<'_>,
+        proximity: &Proximity,
+        spread: f64,
+        scratch: &mut WitnessScratch,
+    ) -> Proximity {
+        self.model.spread_witness(
+            config.model(),
+            config.data(),
+            config.q(),
+            proximity,
+            spread,
+            scratch,
+        )
+    }
+
+    /// [`CollisionModel::self_spread_witness`] at the configuration of `config`.
+    pub fn self_spread_witness(
+        &self,
+        config: &Configuration<'_>,
+        proximity: &SelfProximity,
+        spread: f64,
+        scratch: &mut WitnessScratch,
+    ) -> SelfProximity {
+        self.model.self_spread_witness(
+            config.model(),
+            config.data(),
+            config.q(),
+            proximity,
+            spread,
+            scratch,
+        )
     }
 
     /// [`CollisionModel::self_approach_rates`] at the configuration of `config`.

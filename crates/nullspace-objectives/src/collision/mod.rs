@@ -15,12 +15,14 @@ mod data;
 mod hull;
 mod model;
 mod self_pairs;
+mod witness;
 
 pub use config::ObstacleConfig;
 pub use data::{CollisionData, CollisionView, SelfClearance};
 pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
 pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
+pub use witness::WitnessScratch;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use nullspace_kinematics::MeshPoints;

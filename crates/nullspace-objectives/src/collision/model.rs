@@ -8,6 +8,7 @@ use parry3d_f64::shape::SharedShape;
 
 use super::hull::{HullInfo, mesh_hull};
 use super::self_pairs::{SelfPairs, SelfProximity};
+use super::witness::{Approach, WitnessScratch};
 use super::{Obstacle, ObstacleShape, Proximity, to_pose, to_vector, z_to_y};
 use crate::ObjectiveError;
 
@@ -337,6 +338,83 @@ impl CollisionModel {
                     normal: to_vector(contact.normal1),
                 });
             }
+        }
+    }
+
+    /// `proximity` with its closest points replaced by the spread witnesses
+    /// ([`WitnessScratch`]): where a repulsion pushes so that its push does not jump as faces
+    /// turn parallel. `spread` (m) 0 keeps the closest points.
+    pub fn spread_witness(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &Proximity,
+        spread: f64,
+        scratch: &mut WitnessScratch,
+    ) -> Proximity {
+        let (Some(pose), Some(shape)) = (
+            self.body_pose(model, data, q, proximity.body),
+            self.obstacle_shapes.get(proximity.obstacle),
+        ) else {
+            return *proximity;
+        };
+        let (robot_point, obstacle_point) = scratch.spread(
+            &Approach {
+                pose1: &pose,
+                shape1: self.bodies[proximity.body].shape.as_ref(),
+                pose2: &self.obstacles[proximity.obstacle].pose,
+                shape2: shape.as_ref(),
+                normal: proximity.normal,
+                distance: proximity.distance,
+                point1: proximity.robot_point,
+                point2: proximity.obstacle_point,
+            },
+            spread,
+        );
+        Proximity {
+            robot_point,
+            obstacle_point,
+            ..*proximity
+        }
+    }
+
+    /// [`spread_witness`](Self::spread_witness) for a self-collision proximity.
+    pub fn self_spread_witness(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &SelfProximity,
+        spread: f64,
+        scratch: &mut WitnessScratch,
+    ) -> SelfProximity {
+        let Some(pair) = self.self_pairs.pairs().get(proximity.pair) else {
+            return *proximity;
+        };
+        let (Some(pose_a), Some(pose_b)) = (
+            self.body_pose(model, data, q, pair.a),
+            self.body_pose(model, data, q, pair.b),
+        ) else {
+            return *proximity;
+        };
+        let (point_a, point_b) = scratch.spread(
+            &Approach {
+                pose1: &pose_a,
+                shape1: self.bodies[pair.a].shape.as_ref(),
+                pose2: &pose_b,
+                shape2: self.bodies[pair.b].shape.as_ref(),
+                normal: proximity.normal,
+                distance: proximity.distance,
+                point1: proximity.point_a,
+                point2: proximity.point_b,
+            },
+            spread,
+        );
+        SelfProximity {
+            point_a,
+            point_b,
+            ..*proximity
         }
     }
 

@@ -18,7 +18,7 @@ pub use platform::{
 };
 pub use posture::{Posture, PostureConfig, PostureTarget};
 #[cfg(feature = "collision")]
-pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, Distances};
+pub use repulsion::{BodyRepulsion, BodyRepulsionConfig, DEFAULT_WITNESS_SPREAD, Distances};
 #[cfg(feature = "collision")]
 pub use self_repulsion::{SelfRepulsion, SelfRepulsionConfig};
 

@@ -3,7 +3,25 @@
 
 use nalgebra::{DVector, Matrix6xX};
 
-use crate::{CollisionModel, Objective, ObjectiveError, StepContext};
+use crate::{CollisionModel, Objective, ObjectiveError, StepContext, WitnessScratch};
+
+/// Default spread (m) of a repulsion's witness ([`WitnessScratch`]): manifold points within
+/// about a centimetre of the closest distance share the push.
+pub const DEFAULT_WITNESS_SPREAD: f64 = 0.01;
+
+/// Checks a witness spread: finite and at least 0 (0 pushes at the closest points).
+pub(crate) fn validate_witness_spread(objective: &str, spread: f64) -> Result<(), ObjectiveError> {
+    if spread >= 0.0 && spread.is_finite() {
+        Ok(())
+    } else {
+        Err(ObjectiveError::InvalidParameter {
+            objective: objective.into(),
+            field: "witness_spread".into(),
+            value: spread,
+            expected: "it must be finite and at least 0 (0 pushes at the closest points)",
+        })
+    }
+}
 
 /// Influence and safety distances of a repulsion or damper, with their check.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,12 +75,16 @@ impl Distances {
     }
 }
 
-/// Repulsion of every collision body: the closest point `c` of a body at distance `d < d_i`
-/// from an obstacle gets the velocity `gain * strength(d)` away from it, mapped into inputs by
-/// the transpose of its point Jacobian: `v0 += gain * strength(d) * J_c^T (-n)`.
+/// Repulsion of every collision body: a body at distance `d < d_i` from an obstacle gets the
+/// velocity `gain * strength(d)` away from it at its witness point `c`, mapped into inputs by
+/// the transpose of the point's Jacobian: `v0 += gain * strength(d) * J_c^T (-n)`. The witness
+/// is the closest point spread over the pair's contact manifold ([`WitnessScratch`]), so that
+/// the push slides instead of jumping as flat faces turn parallel.
 pub struct BodyRepulsion {
     distances: Distances,
     gain: f64,
+    witness_spread: f64,
+    witness: WitnessScratch,
     jacobian: Matrix6xX<f64>,
 }
 
@@ -85,7 +107,17 @@ impl BodyRepulsion {
             jacobian: Matrix6xX::zeros(collision.nv()),
             distances,
             gain,
+            witness_spread: DEFAULT_WITNESS_SPREAD,
+            witness: WitnessScratch::default(),
         })
+    }
+
+    /// The repulsion with witness spread `spread` (m; 0 pushes at the closest points, as
+    /// before the spread existed).
+    pub fn with_witness_spread(mut self, spread: f64) -> Result<Self, ObjectiveError> {
+        validate_witness_spread("body-repulsion", spread)?;
+        self.witness_spread = spread;
+        Ok(self)
     }
 }
 
@@ -107,7 +139,9 @@ impl Objective for BodyRepulsion {
         for p in collision.within(self.distances.influence) {
             // Away from the obstacle: the opposite of its approach rate, scaled by the strength.
             let push = self.gain * self.distances.strength(p.distance);
-            collision.approach_rates(ctx.config(), p, &mut self.jacobian, |i, rate| {
+            let p =
+                collision.spread_witness(ctx.config(), p, self.witness_spread, &mut self.witness);
+            collision.approach_rates(ctx.config(), &p, &mut self.jacobian, |i, rate| {
                 out[i] -= push * rate
             });
         }
@@ -130,6 +164,14 @@ pub struct BodyRepulsionConfig {
     /// Distance (m) to keep.
     #[serde(default)]
     pub safety_distance: f64,
+    /// Spread (m) of the witness point over the contact manifold; 0 pushes at the closest
+    /// points.
+    #[serde(default = "default_witness_spread")]
+    pub witness_spread: f64,
+}
+
+pub(crate) fn default_witness_spread() -> f64 {
+    DEFAULT_WITNESS_SPREAD
 }
 
 impl crate::ObjectiveConfig for BodyRepulsionConfig {
@@ -142,10 +184,9 @@ impl crate::ObjectiveConfig for BodyRepulsionConfig {
             influence: self.influence_distance,
             safety: self.safety_distance,
         };
-        Ok(Box::new(BodyRepulsion::new(
-            ctx.collision()?,
-            distances,
-            self.gain,
-        )?))
+        Ok(Box::new(
+            BodyRepulsion::new(ctx.collision()?, distances, self.gain)?
+                .with_witness_spread(self.witness_spread)?,
+        ))
     }
 }

@@ -3,15 +3,19 @@
 
 use nalgebra::{DVector, Matrix6xX};
 
-use crate::{CollisionModel, Distances, Objective, ObjectiveError, StepContext};
+use super::repulsion::{DEFAULT_WITNESS_SPREAD, default_witness_spread, validate_witness_spread};
+use crate::{CollisionModel, Distances, Objective, ObjectiveError, StepContext, WitnessScratch};
 
-/// Repulsion between the robot's own bodies: the closest points `a`, `b` of a pair at
+/// Repulsion between the robot's own bodies: the witness points `a`, `b` of a pair at
 /// distance `d < d_i` get the relative velocity `gain * strength(d)` apart along the normal
 /// `n` (from `a` to `b`), mapped into inputs by both point Jacobians:
-/// `v0 += gain * strength(d) * (J_b - J_a)^T n`.
+/// `v0 += gain * strength(d) * (J_b - J_a)^T n`. The witnesses are the closest points spread
+/// over the pair's contact manifold ([`WitnessScratch`]).
 pub struct SelfRepulsion {
     distances: Distances,
     gain: f64,
+    witness_spread: f64,
+    witness: WitnessScratch,
     jacobians: [Matrix6xX<f64>; 2],
 }
 
@@ -36,7 +40,16 @@ impl SelfRepulsion {
             jacobians: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
             distances,
             gain,
+            witness_spread: DEFAULT_WITNESS_SPREAD,
+            witness: WitnessScratch::default(),
         })
+    }
+
+    /// The repulsion with witness spread `spread` (m; 0 pushes at the closest points).
+    pub fn with_witness_spread(mut self, spread: f64) -> Result<Self, ObjectiveError> {
+        validate_witness_spread("self-repulsion", spread)?;
+        self.witness_spread = spread;
+        Ok(self)
     }
 }
 
@@ -57,7 +70,13 @@ impl Objective for SelfRepulsion {
         let collision = ctx.require_collision("self-repulsion")?;
         for p in collision.self_within(self.distances.influence) {
             let push = self.gain * self.distances.strength(p.distance);
-            collision.self_approach_rates(ctx.config(), p, &mut self.jacobians, |i, rate| {
+            let p = collision.self_spread_witness(
+                ctx.config(),
+                p,
+                self.witness_spread,
+                &mut self.witness,
+            );
+            collision.self_approach_rates(ctx.config(), &p, &mut self.jacobians, |i, rate| {
                 out[i] -= push * rate
             });
         }
@@ -81,6 +100,10 @@ pub struct SelfRepulsionConfig {
     /// Distance (m) to keep.
     #[serde(default)]
     pub safety_distance: f64,
+    /// Spread (m) of the witness points over the contact manifold; 0 pushes at the closest
+    /// points.
+    #[serde(default = "default_witness_spread")]
+    pub witness_spread: f64,
 }
 
 impl crate::ObjectiveConfig for SelfRepulsionConfig {
@@ -93,10 +116,9 @@ impl crate::ObjectiveConfig for SelfRepulsionConfig {
             influence: self.influence_distance,
             safety: self.safety_distance,
         };
-        Ok(Box::new(SelfRepulsion::new(
-            ctx.self_collision()?,
-            distances,
-            self.gain,
-        )?))
+        Ok(Box::new(
+            SelfRepulsion::new(ctx.self_collision()?, distances, self.gain)?
+                .with_witness_spread(self.witness_spread)?,
+        ))
     }
 }
