@@ -145,19 +145,19 @@ fn limits_stay_feasible_with_acceleration_limits() {
 }
 
 /// Jerk limits on top (docs/motion.md): with acceleration limits in 1-20 and jerk limits in
-/// 20-400 per input, the QP still never fails and never breaks a velocity, position or
-/// acceleration limit, and the jerk band gives way only where a position or velocity limit
-/// needs the change: every command over its jerk limit sits on the joint's braking or
-/// one-period position bound, or on its velocity limit.
+/// 20-400 per input, from rest at random positions under random targets, the QP never fails
+/// and never breaks a jerk, acceleration, velocity or position limit: the jerk band brakes
+/// before position limits by the deceleration it can build in time (`jerk_braking_speed`), so
+/// the lower-order limits never need a change it cannot make.
 #[test]
-fn jerk_limits_yield_only_to_position_and_velocity_limits() {
+fn jerk_limits_hold_with_position_velocity_and_acceleration_limits() {
     let runs: usize = std::env::var("NULLSPACE_BRAKING_RUNS")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
     let mut rng = Rng(0x7e_4c);
     let period = 0.05;
-    let (mut steps, mut jerk_held, mut on_position, mut on_velocity) = (0, 0, 0, 0);
+    let (mut steps, mut jerk_held) = (0, 0);
     let mut failures = Vec::new();
     for (robot, text) in stacks(&mut rng) {
         let q0 = initial_q(robot);
@@ -212,37 +212,9 @@ fn jerk_limits_yield_only_to_position_and_velocity_limits() {
                     let jerk = (v[i] - 2.0 * v1[i] + v2[i]).abs() / (period * period);
                     if jerk <= jerks[i] * (1.0 + 1e-9) + 1e-9 {
                         jerk_held += 1;
-                        continue;
-                    }
-                    // Over its jerk limit: only where a position or velocity limit set the
-                    // command (a position limit reached under braking leaves an acceleration
-                    // the jerk limit cannot take back in time before the velocity limit).
-                    let on = |b: f64| (v[i] - b).abs() <= 1e-9 * (1.0 + b.abs());
-                    let on_position_bound = i >= nvb && {
-                        let c = nqb + i - nvb;
-                        let (up, down) = (
-                            limits.position_upper[c] - q[c],
-                            q[c] - limits.position_lower[c],
-                        );
-                        let a = accelerations[i];
-                        [
-                            up / period,
-                            braking_speed(up, a, period),
-                            -down / period,
-                            -braking_speed(down, a, period),
-                        ]
-                        .into_iter()
-                        .any(on)
-                    };
-                    let vmax = limits.velocity[i];
-                    if on_position_bound {
-                        on_position += 1;
-                    } else if on(vmax) || on(-vmax) {
-                        on_velocity += 1;
                     } else {
                         failures.push(format!(
-                            "{robot}, step {k}: {} jerks at {jerk} over {} off any position or \
-                             velocity bound (v {} after {} and {})",
+                            "{robot}, step {k}: {} jerks at {jerk} over {} (v {} after {} and {})",
                             names[i], jerks[i], v[i], v1[i], v2[i]
                         ));
                     }
@@ -260,10 +232,7 @@ fn jerk_limits_yield_only_to_position_and_velocity_limits() {
             }
         }
     }
-    println!(
-        "{steps} steps: {jerk_held} commands within their jerk limits, over on {on_position} \
-         held by a position bound and {on_velocity} by a velocity limit"
-    );
+    println!("{steps} steps: {jerk_held} commands within their jerk limits");
     assert!(
         failures.is_empty(),
         "{}:\n{}",

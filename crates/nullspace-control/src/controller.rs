@@ -72,6 +72,9 @@ pub struct TrackingController {
     pub(crate) previous_command: DVector<f64>,
     /// The command before that, `v(k-2)` (jerk limits read it).
     pub(crate) command_before_previous: DVector<f64>,
+    /// The acceleration limits a limit publishes ([`Limit::acceleration_limits`]), for the
+    /// jerk band's braking; refreshed whenever the limits change.
+    pub(crate) acceleration_limits: Option<DVector<f64>>,
     /// The report of the last step.
     pub(crate) report: SolveReport,
 }
@@ -148,6 +151,7 @@ impl TrackingController {
             command: DVector::zeros(nv),
             previous_command: DVector::zeros(nv),
             command_before_previous: DVector::zeros(nv),
+            acceleration_limits: None,
             report: SolveReport::uncomputed(),
             model,
             task: None,
@@ -276,6 +280,11 @@ impl TrackingController {
 
     /// Sizes the problem's rows for the limits, and checks the shape once (a step does not).
     fn resize_rows(&mut self) -> Result<(), ControlError> {
+        self.acceleration_limits = self
+            .limits
+            .iter()
+            .find_map(|l| l.limit.acceleration_limits())
+            .map(DVector::from_column_slice);
         let total = self.limits.iter().map(|l| l.bounds.len()).sum();
         self.problem.set_constraint_rows(total);
         Ok(self.problem.validate_shape()?)

@@ -65,7 +65,8 @@ impl TrackingController {
         // Proximities once per step, for every objective and limit that reads them.
         let primary_rows = self.stack.tasks[self.stack.by_priority()[0]].task.rows();
         let mut ctx = StepContext::new(config, self.period, primary_rows, &self.previous_command)
-            .with_command_before_previous(&self.command_before_previous);
+            .with_command_before_previous(&self.command_before_previous)
+            .with_acceleration_limits(self.acceleration_limits.as_ref());
         ctx.measured_tool = measured_tool.copied();
         #[cfg(feature = "collision")]
         let ctx = match &mut self.collision {

@@ -38,6 +38,10 @@ pub struct StepContext<'a> {
     /// The command `v(k-2)` before it (zero before the second step; `previous_command` in a
     /// context made by [`StepContext::new`], as if the input had been steady).
     pub command_before_previous: &'a DVector<f64>,
+    /// The acceleration limits in force (one per input, `inf` for none), which a limit holding
+    /// them publishes ([`Limit::acceleration_limits`](crate::Limit::acceleration_limits)), so
+    /// that the jerk band brakes within them; `None` where no limit holds any.
+    pub acceleration_limits: Option<&'a DVector<f64>>,
     /// The tool pose a sensor measured this step, when it replaces forward kinematics (a
     /// tool task reads it).
     pub measured_tool: Option<Isometry3<f64>>,
@@ -60,6 +64,7 @@ impl<'a> StepContext<'a> {
             task_rows,
             previous_command,
             command_before_previous: previous_command,
+            acceleration_limits: None,
             measured_tool: None,
             #[cfg(feature = "collision")]
             collision: None,
@@ -69,6 +74,12 @@ impl<'a> StepContext<'a> {
     /// The same context with the command `v(k-2)` (jerk limits read it).
     pub fn with_command_before_previous(mut self, command: &'a DVector<f64>) -> Self {
         self.command_before_previous = command;
+        self
+    }
+
+    /// The same context with the acceleration limits in force.
+    pub fn with_acceleration_limits(mut self, limits: Option<&'a DVector<f64>>) -> Self {
+        self.acceleration_limits = limits;
         self
     }
 

@@ -41,7 +41,7 @@ pub use context::StepContext;
 pub use limits::{
     AccelerationLimit, AccelerationLimitConfig, JerkLimit, JerkLimitConfig, Limit, LimitSpecs,
     PositionLimit, PositionLimitConfig, RateLimitConfig, VelocityLimit, WheelSpeedLimit,
-    WheelSpeedLimitConfig, braking_speed,
+    WheelSpeedLimitConfig, braking_speed, jerk_braking_speed,
 };
 #[cfg(feature = "collision")]
 pub use limits::{

@@ -208,6 +208,10 @@ impl Limit for AccelerationLimit {
         1
     }
 
+    fn acceleration_limits(&self) -> Option<&[f64]> {
+        Some(self.limits.as_slice())
+    }
+
     fn tighten(
         &mut self,
         ctx: &StepContext<'_>,

@@ -5,6 +5,7 @@ mod acceleration;
 #[cfg(feature = "collision")]
 mod collision_damper;
 mod jerk;
+mod jerk_braking;
 mod position;
 #[cfg(feature = "collision")]
 mod self_damper;
@@ -17,6 +18,7 @@ pub use acceleration::{
 #[cfg(feature = "collision")]
 pub use collision_damper::{CollisionDamper, CollisionDamperConfig};
 pub use jerk::{JerkLimit, JerkLimitConfig};
+pub use jerk_braking::jerk_braking_speed;
 pub use position::{PositionLimit, PositionLimitConfig};
 #[cfg(feature = "collision")]
 pub use self_damper::{SelfCollisionDamper, SelfCollisionDamperConfig};
@@ -87,6 +89,13 @@ pub trait Limit: Send {
     /// added within a tier.
     fn tier(&self) -> u8 {
         0
+    }
+
+    /// The acceleration limits this limit holds (one per input, `inf` for none), published so
+    /// that a band of a higher tier (the jerk band) brakes within them
+    /// ([`StepContext::acceleration_limits`]).
+    fn acceleration_limits(&self) -> Option<&[f64]> {
+        None
     }
 
     /// How far (m) this limit needs collision proximities, if it reads them.
