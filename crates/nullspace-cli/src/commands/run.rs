@@ -376,14 +376,21 @@ fn acceleration_line(
         .filter(|(input, a)| !shown(input, a))
         .map(|(input, a)| (input, a.max / a.limit))
         .collect();
-    if let Some((input, share)) = rest.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)) {
-        parts.push(format!(
-            "{} more within their limits (at most {:.0}%, {input})",
+    let most = rest.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+    match most {
+        Some((input, share)) if parts.is_empty() => format!(
+            "  acceleration     all {} inputs within their limits (at most {:.0}%, {input})\n",
             rest.len(),
             100.0 * share
-        ));
+        ),
+        Some((input, share)) => format!(
+            "  acceleration     max {}, and {} more within their limits (at most {:.0}%, {input})\n",
+            parts.join(", "),
+            rest.len(),
+            100.0 * share
+        ),
+        None => format!("  acceleration     max {}\n", parts.join(", ")),
     }
-    format!("  acceleration     max {}\n", parts.join(", "))
 }
 
 /// The printed summary's smoothness line (docs/motion.md): counts with the input that has
