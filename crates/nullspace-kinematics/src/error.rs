@@ -354,9 +354,11 @@ pub enum MeshProblem {
         /// The coordinate out of range.
         coordinate: f64,
     },
-    /// The `scale` attribute is not three positive, finite numbers.
+    /// The `scale` attribute is not three non-zero, finite numbers (a negative one mirrors
+    /// the mesh; a zero one flattens it).
     #[error(
-        "scale [{} {} {}] must be three positive, finite numbers",
+        "scale [{} {} {}] must be three non-zero, finite numbers (a negative one mirrors the \
+         mesh; a zero one would flatten it)",
         nullspace_fmt::Number(scale[0]), nullspace_fmt::Number(scale[1]), nullspace_fmt::Number(scale[2])
     )]
     InvalidScale {

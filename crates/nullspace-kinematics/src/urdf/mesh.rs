@@ -219,7 +219,7 @@ impl MeshOptions {
 
 impl MeshPoints {
     /// Reads the vertices of the mesh file at `path` (STL, OBJ or COLLADA, by extension) and
-    /// multiplies them by `scale` per axis.
+    /// multiplies them by `scale` per axis (a negative factor mirrors the mesh).
     ///
     /// The file must be a regular file of at most [`MAX_MESH_BYTES`](crate::MAX_MESH_BYTES).
     pub fn read(path: &Path, scale: [f64; 3]) -> Result<Self, MeshProblem> {
@@ -242,7 +242,9 @@ impl MeshPoints {
     /// assert!(matches!(garbage, Err(MeshProblem::Corrupt { .. })));
     /// ```
     pub fn parse(bytes: &[u8], path: &Path, scale: [f64; 3]) -> Result<Self, MeshProblem> {
-        if !scale.iter().all(|s| *s > 0.0 && s.is_finite()) {
+        // A negative factor mirrors the mesh (a left arm made from a right arm's file); the
+        // hull of mirrored points is the mirrored hull.
+        if !scale.iter().all(|s| *s != 0.0 && s.is_finite()) {
             return Err(MeshProblem::InvalidScale { scale });
         }
         let extension = path

@@ -348,3 +348,85 @@ proptest! {
         }
     }
 }
+
+/// A box from the origin to `size`, not centred, so that a mirror moves its points.
+fn offset_box(size: [f64; 3]) -> Vec<[[f64; 3]; 3]> {
+    cuboid(size)
+        .into_iter()
+        .map(|t| {
+            t.map(|v| {
+                [
+                    v[0] + size[0] / 2.0,
+                    v[1] + size[1] / 2.0,
+                    v[2] + size[2] / 2.0,
+                ]
+            })
+        })
+        .collect()
+}
+
+/// TIAGo Pro's gripper (`base_link_tc.stl`): a binary STL whose free-text header starts with
+/// `solid` and whose triangle count, 3372 = 0x0D2C, holds a carriage return. Its size, 84 + 50 x
+/// 3372, says binary, as coal, assimp and MuJoCo read it.
+#[test]
+fn a_binary_stl_whose_header_starts_with_solid_is_read_as_binary() {
+    let one = offset_box([0.1, 0.2, 0.3]);
+    let triangles: Vec<_> = one.iter().cycle().take(3372).copied().collect();
+    let mut bytes = binary_stl(&triangles);
+    let header = b"solid gripper exported by a CAD tool\n";
+    bytes[..header.len()].copy_from_slice(header);
+    assert_eq!(&bytes[80..84], &[0x2C, 0x0D, 0, 0]);
+    let mesh = MeshPoints::parse(&bytes, "base_link_tc.stl".as_ref(), [1.0; 3]).unwrap();
+    assert_eq!(mesh.points().len(), 8);
+    assert!(close(extents(&mesh), Vector3::new(0.1, 0.2, 0.3)));
+    // The same header on a file whose size disagrees with its count, and not text, is refused
+    // naming both sizes.
+    let err = MeshPoints::parse(&bytes[..bytes.len() - 7], "cut.stl".as_ref(), [1.0; 3]);
+    let text = err.unwrap_err().to_string();
+    assert!(
+        text.contains("3372") && text.contains("truncated"),
+        "{text}"
+    );
+}
+
+/// TIAGo dual's left arm uses the right arm's meshes with `scale="1 -1 1"`: the points are
+/// mirrored (and their hull is the mirrored hull), not refused.
+#[test]
+fn a_negative_scale_mirrors_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("meshes")).unwrap();
+    let path = dir.path().join("meshes/arm.stl");
+    std::fs::write(&path, binary_stl(&offset_box([0.1, 0.2, 0.3]))).unwrap();
+    let plain = MeshPoints::read(&path, [1.0; 3]).unwrap();
+    let mirrored = MeshPoints::read(&path, [1.0, -1.0, 1.0]).unwrap();
+    assert!(close(extents(&plain), extents(&mirrored)));
+    assert!(plain.points().iter().all(|p| p.y >= 0.0));
+    assert!(mirrored.points().iter().all(|p| p.y <= 0.0));
+    for p in plain.points() {
+        let image = Point3::new(p.x, -p.y, p.z);
+        assert!(
+            mirrored.points().iter().any(|m| (m - image).norm() < 1e-7),
+            "{p}"
+        );
+    }
+    // In a URDF the mirrored link keeps its collision shape, with no warning.
+    let urdf = urdf_with_mesh(dir.path(), r#"filename="meshes/arm.stl" scale="1 -1 1""#);
+    let strict = MeshOptions {
+        strict: true,
+        ..MeshOptions::default()
+    };
+    let robot = load(&urdf, &strict).unwrap();
+    assert!(robot.warnings().is_empty(), "{:?}", robot.warnings());
+    let Primitive::Mesh(mesh) = &robot.collision_shapes()[0].primitive else {
+        panic!("the mesh was dropped");
+    };
+    assert!(mesh.points().iter().all(|p| p.y <= 0.0));
+    // A zero factor still flattens the mesh, and is refused naming the scale.
+    let err = MeshPoints::read(&path, [1.0, 0.0, 1.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("scale [1 0 1]") && err.contains("non-zero"),
+        "{err}"
+    );
+}
