@@ -10,6 +10,7 @@
 //!
 //! [`KinematicModel::collision_shapes`]: nullspace_kinematics::KinematicModel::collision_shapes
 
+mod certified;
 mod config;
 mod data;
 mod hull;

@@ -6,6 +6,7 @@ use nullspace_kinematics::{KinematicModel, KinematicsData, Primitive};
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
+use super::certified::certified_distance;
 use super::hull::{HullInfo, mesh_hull};
 use super::self_pairs::{SelfPairs, SelfProximity};
 use super::witness::{Approach, WitnessScratch};
@@ -288,20 +289,32 @@ impl CollisionModel {
                 {
                     continue;
                 }
+                let obstacle_pose = to_pose(&obstacle.pose);
                 let Ok(Some(contact)) = query::contact(
                     &pose,
                     body.shape.as_ref(),
-                    &to_pose(&obstacle.pose),
+                    &obstacle_pose,
                     shape.as_ref(),
                     within,
                 ) else {
                     continue;
                 };
-                if contact.dist < within {
+                let reach =
+                    centre.norm() + body.sphere.1 + obstacle_centre.norm() + obstacle_radius;
+                let distance = certified_distance(
+                    &pose,
+                    body.shape.as_ref(),
+                    &obstacle_pose,
+                    shape.as_ref(),
+                    contact.normal1,
+                    contact.dist,
+                    reach,
+                );
+                if distance < within {
                     out.push(Proximity {
                         body: b,
                         obstacle: o,
-                        distance: contact.dist,
+                        distance,
                         robot_point: to_vector(contact.point1),
                         obstacle_point: to_vector(contact.point2),
                         normal: to_vector(contact.normal1),
@@ -320,19 +333,33 @@ impl CollisionModel {
             {
                 continue;
             }
+            let (parry_a, parry_b) = (to_pose(&pose_a), to_pose(&pose_b));
             let Ok(Some(contact)) = query::contact(
-                &to_pose(&pose_a),
+                &parry_a,
                 a.shape.as_ref(),
-                &to_pose(&pose_b),
+                &parry_b,
                 b.shape.as_ref(),
                 within,
             ) else {
                 continue;
             };
-            if contact.dist < within {
+            let reach = (pose_a * a.sphere.0).coords.norm()
+                + a.sphere.1
+                + (pose_b * b.sphere.0).coords.norm()
+                + b.sphere.1;
+            let distance = certified_distance(
+                &parry_a,
+                a.shape.as_ref(),
+                &parry_b,
+                b.shape.as_ref(),
+                contact.normal1,
+                contact.dist,
+                reach,
+            );
+            if distance < within {
                 self_out.push(SelfProximity {
                     pair,
-                    distance: contact.dist,
+                    distance,
                     point_a: to_vector(contact.point1),
                     point_b: to_vector(contact.point2),
                     normal: to_vector(contact.normal1),
