@@ -177,3 +177,57 @@ fn the_run_summary_prints_the_self_clearance_and_its_pair() {
     ]);
     assert!(!akasha.contains("self clearance"), "{akasha}");
 }
+
+/// The self-collision guard is on by default (as wheel-speed limits are): the TIAGo-like arm
+/// scenario without its `[limits.self-collision-damper]` table keeps every pair at the
+/// guard's 0.01 m under the QP; turned off explicitly, the forearm goes into the upper arm and
+/// the summary counts the samples in penetration as violations.
+#[test]
+fn self_collision_is_guarded_unless_turned_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let original =
+        std::fs::read_to_string(Path::new(ROOT).join("robots/tiago-like/self_collision.toml"))
+            .unwrap();
+    let start = original.find("[limits.self-collision-damper]").unwrap();
+    let end = start + original[start..].find("\n\n").unwrap();
+    let without = format!("{}{}", &original[..start], &original[end..]).replace(
+        "robot = \"robot.toml\"",
+        &format!("robot = \"{ROOT}/robots/tiago-like/robot.toml\""),
+    );
+    assert!(!without.contains("self-collision-damper"));
+    let scenario = dir.path().join("self_collision.toml");
+    // Meshes of the scenario's obstacles are relative to it.
+    std::fs::create_dir_all(dir.path().join("meshes")).unwrap();
+    for entry in std::fs::read_dir(Path::new(ROOT).join("robots/tiago-like/meshes")).unwrap() {
+        let entry = entry.unwrap();
+        std::fs::copy(
+            entry.path(),
+            dir.path().join("meshes").join(entry.file_name()),
+        )
+        .unwrap();
+    }
+    std::fs::write(&scenario, without).unwrap();
+    let scenario = scenario.to_str().unwrap();
+    let read = |out: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    let guarded = dir.path().join("guarded");
+    let printed = support::run_scenario(scenario, "qp", &[], &guarded);
+    let summary = read(&guarded);
+    let own = &summary["self_clearance"];
+    assert_eq!(own["penetrations"], 0, "{own}");
+    assert!(own["min"].as_f64().unwrap() >= 0.01 - 1e-6, "{own}");
+    assert!(printed.contains("0 samples in penetration"), "{printed}");
+    let off = dir.path().join("off");
+    let printed = support::run_scenario(
+        scenario,
+        "qp",
+        &["limits.self-collision-damper={enabled=false}"],
+        &off,
+    );
+    let summary = read(&off);
+    let own = &summary["self_clearance"];
+    assert!(own["penetrations"].as_u64().unwrap() > 0, "{own}");
+    assert!(own["min"].as_f64().unwrap() < 0.0, "{own}");
+    assert!(printed.contains("samples in penetration"), "{printed}");
+}

@@ -37,6 +37,9 @@ def before_sets(scenario: pathlib.Path) -> list[str]:
     sets = ['qp.formulation="penalised"', "limits.jerk={enabled=false}"]
     robot = scenario.parent.name
     sets.append(f"limits.acceleration={BEFORE_ACCELERATION.get(robot, '{enabled=false}')}")
+    # The self-collision guard a robot with self-collision pairs gets by default came later.
+    if robot == "tiago-like" and "self-collision-damper" not in spec.get("limits", {}):
+        sets.append("limits.self-collision-damper={enabled=false}")
     for i, objective in enumerate(spec.get("objectives", [])):
         if objective.get("kind") == "platform-avoidance":
             sets.append(f"objectives.{i}.side_hysteresis=0")

@@ -9,7 +9,7 @@ use nullspace_objectives::{
     AccelerationLimit, JerkLimit, Limit, Objective, PositionLimit, VelocityLimit, WheelSpeedLimit,
 };
 #[cfg(feature = "collision")]
-use nullspace_objectives::{CollisionData, CollisionModel};
+use nullspace_objectives::{CollisionData, CollisionModel, SelfCollisionDamper};
 use nullspace_solvers::{
     MIN_WEIGHT, PseudoInverse, RedundancySolver, SolveReport, VelocityProblem,
 };
@@ -182,7 +182,10 @@ impl TrackingController {
     }
 
     /// Gives the controller the collision bodies and obstacles that objectives and limits
-    /// reading proximities see. Set it before adding them.
+    /// reading proximities see. Set it before adding them. When the model has self-collision
+    /// pairs, the controller guards them with [`SelfCollisionDamper::guard`] (0.01 m kept, rows
+    /// from 0.1 m), which [`set_limit`](Self::set_limit) with another `self-collision` damper
+    /// replaces ([`SelfCollisionDamper::disabled`] turns it off).
     #[cfg(feature = "collision")]
     pub fn set_collision_model(&mut self, model: Arc<CollisionModel>) -> Result<(), ControlError> {
         if model.nv() != self.model.nv() {
@@ -192,8 +195,18 @@ impl TrackingController {
                 expected: "a collision model of the controller's robot",
             });
         }
+        let guard = !model.self_pairs().pairs().is_empty()
+            && !self
+                .limits
+                .iter()
+                .any(|l| l.limit.name() == "self-collision");
         let data = CollisionData::new(&model, self.collision_reach());
-        self.collision = Some((model, data));
+        self.collision = Some((model.clone(), data));
+        // A robot with self-collision pairs is guarded by default, as wheels get their speed
+        // limits: `set_limit` with another damper (or a disabled one) replaces the guard.
+        if guard {
+            self.add_limit(Box::new(SelfCollisionDamper::guard(&model)))?;
+        }
         Ok(())
     }
 

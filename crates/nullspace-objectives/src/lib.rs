@@ -45,7 +45,8 @@ pub use limits::{
 };
 #[cfg(feature = "collision")]
 pub use limits::{
-    CollisionDamper, CollisionDamperConfig, SelfCollisionDamper, SelfCollisionDamperConfig,
+    CollisionDamper, CollisionDamperConfig, DEFAULT_SELF_COLLISION_DISTANCES,
+    DEFAULT_SELF_COLLISION_GAIN, SelfCollisionDamper, SelfCollisionDamperConfig,
 };
 #[cfg(feature = "collision")]
 pub use objectives::{

@@ -94,6 +94,9 @@ pub struct SelfClearanceStats {
     pub min: Option<f64>,
     /// The links of the two bodies at that distance.
     pub pair: Option<[String; 2]>,
+    /// Samples at which two of the robot's own bodies overlap (a negative self clearance):
+    /// violations, as a position past its limit is.
+    pub penetrations: usize,
 }
 
 /// The metrics of one run, serialised as the body of `summary.json`.
@@ -423,6 +426,7 @@ fn self_clearance(log: &SimulationLog) -> SelfClearanceStats {
         .copied()
         .min_by(|a, b| a.0.total_cmp(&b.0));
     SelfClearanceStats {
+        penetrations: log.self_clearance.iter().filter(|(d, _)| *d < 0.0).count(),
         min: closest.map(|(d, _)| d),
         pair: closest
             .and_then(|(_, pair)| log.self_pairs.get(pair? as usize))

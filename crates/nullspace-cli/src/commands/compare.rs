@@ -161,6 +161,11 @@ const ROWS: &[Row] = &[
         value: |s| Cell::Real(s.metrics.self_clearance.min),
     },
     Row {
+        label: "self penetration",
+        unit: "samples",
+        value: |s| Cell::Count(s.metrics.self_clearance.penetrations),
+    },
+    Row {
         label: "collision rows broken",
         unit: "steps",
         value: |s| Cell::Count(s.metrics.row_violation_steps),

@@ -92,12 +92,12 @@ pub fn result(
         robot: scenario.robot.clone(),
         obstacles: scenario.obstacles(),
         scenario_text,
-        self_safety_distance: scenario
-            .spec
-            .limits
-            .self_collision_damper
-            .as_ref()
-            .map(|config| config.0.safety_distance),
+        // The scenario's damper, or the guard a robot with self-collision gets by default.
+        self_safety_distance: match &scenario.spec.limits.self_collision_damper {
+            Some(config) => config.enabled.then_some(config.safety_distance),
+            None => nullspace_kinematics::KinematicModel::self_collision(scenario.robot.as_ref())
+                .map(|_| nullspace_objectives::DEFAULT_SELF_COLLISION_DISTANCES.safety),
+        },
     }
 }
 
@@ -282,7 +282,11 @@ pub fn human_summary(s: &Summary) -> String {
             .pair
             .as_ref()
             .map_or(String::new(), |[a, b]| format!(" ({a} / {b})"));
-        out += &format!("  self clearance   min {} m{pair}\n", Fixed(clearance, 4));
+        out += &format!(
+            "  self clearance   min {} m{pair}, {} samples in penetration\n",
+            Fixed(clearance, 4),
+            m.self_clearance.penetrations
+        );
     }
     if let Some(wheels) = &m.wheel_speed {
         let limit = wheels

@@ -21,7 +21,10 @@ pub use jerk::{JerkLimit, JerkLimitConfig};
 pub use jerk_braking::jerk_braking_speed;
 pub use position::{PositionLimit, PositionLimitConfig};
 #[cfg(feature = "collision")]
-pub use self_damper::{SelfCollisionDamper, SelfCollisionDamperConfig};
+pub use self_damper::{
+    DEFAULT_SELF_COLLISION_DISTANCES, DEFAULT_SELF_COLLISION_GAIN, SelfCollisionDamper,
+    SelfCollisionDamperConfig,
+};
 pub use velocity::VelocityLimit;
 pub use wheel_speed::{WheelSpeedLimit, WheelSpeedLimitConfig};
 

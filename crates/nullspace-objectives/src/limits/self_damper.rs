@@ -5,32 +5,98 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use crate::config::as_field;
 use crate::{
-    BuildContext, CollisionDamperConfig, CollisionModel, Distances, Limit, LimitConfig,
-    ObjectiveError, StepContext,
+    BuildContext, CollisionModel, Distances, Limit, LimitConfig, ObjectiveError, StepContext,
 };
 
-/// `[limits.self-collision-damper]`: the damper's distances and gain, the fields and defaults
-/// of [`CollisionDamperConfig`] (0.3 m, 0.02 m, 0.5 m/s); the robot's manifest must turn
-/// self-collision on.
+/// The self-collision guard a controller installs by default when its robot has
+/// self-collision pairs (as it installs wheel-speed limits): rows from 0.1 m, approach at most
+/// 0.5 m/s there, never closer than 0.01 m ([`SelfCollisionDamper::guard`]).
+pub const DEFAULT_SELF_COLLISION_DISTANCES: Distances = Distances {
+    influence: 0.1,
+    safety: 0.01,
+};
+
+/// The default guard's approach-speed gain `xi` (m/s).
+pub const DEFAULT_SELF_COLLISION_GAIN: f64 = 0.5;
+
+/// `[limits.self-collision-damper]`: the damper's distances and gain (defaults: the guard's,
+/// 0.1 m, 0.01 m, 0.5 m/s), replacing the default guard; `enabled = false` alone turns the
+/// guard off (an explicit opt-out). The robot's manifest must turn self-collision on.
 ///
 /// ```
 /// let config: nullspace_objectives::SelfCollisionDamperConfig =
-///     toml::from_str("influence_distance = 0.1").unwrap();
-/// assert_eq!((config.0.influence_distance, config.0.safety_distance), (0.1, 0.02));
+///     toml::from_str("influence_distance = 0.15").unwrap();
+/// assert_eq!((config.influence_distance, config.safety_distance), (0.15, 0.01));
+/// let off: nullspace_objectives::SelfCollisionDamperConfig =
+///     toml::from_str("enabled = false").unwrap();
+/// assert!(!off.enabled);
 /// ```
-#[derive(Debug, Clone, Default, serde::Deserialize)]
-#[serde(transparent)]
-pub struct SelfCollisionDamperConfig(pub CollisionDamperConfig);
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SelfCollisionDamperConfig {
+    /// `false`: no self-collision rows (the robot's self-collision pairs are still measured).
+    #[serde(default = "crate::config::yes")]
+    pub enabled: bool,
+    /// Distance (m) below which a pair gets an active row.
+    #[serde(default = "default_influence")]
+    pub influence_distance: f64,
+    /// Distance (m) that may not be crossed.
+    #[serde(default = "default_safety")]
+    pub safety_distance: f64,
+    /// Largest approach speed `xi` (m/s).
+    #[serde(default = "default_gain")]
+    pub gain: f64,
+}
+
+fn default_influence() -> f64 {
+    DEFAULT_SELF_COLLISION_DISTANCES.influence
+}
+
+fn default_safety() -> f64 {
+    DEFAULT_SELF_COLLISION_DISTANCES.safety
+}
+
+fn default_gain() -> f64 {
+    DEFAULT_SELF_COLLISION_GAIN
+}
+
+impl Default for SelfCollisionDamperConfig {
+    fn default() -> Self {
+        SelfCollisionDamperConfig {
+            enabled: true,
+            influence_distance: default_influence(),
+            safety_distance: default_safety(),
+            gain: default_gain(),
+        }
+    }
+}
 
 impl LimitConfig for SelfCollisionDamperConfig {
     fn build(&self, ctx: &BuildContext<'_>) -> Result<Box<dyn Limit>, ObjectiveError> {
         let model = ctx.self_collision().map_err(|e| as_field(e, ""))?;
-        let config = &self.0;
+        if !self.enabled {
+            let defaults = SelfCollisionDamperConfig::default();
+            if (self.influence_distance, self.safety_distance, self.gain)
+                != (
+                    defaults.influence_distance,
+                    defaults.safety_distance,
+                    defaults.gain,
+                )
+            {
+                return Err(ObjectiveError::Config {
+                    field: "enabled".into(),
+                    message: "is false beside distances or a gain; give them, or turn the \
+                              guard off, not both"
+                        .into(),
+                });
+            }
+            return Ok(Box::new(SelfCollisionDamper::disabled(model)));
+        }
         let distances = Distances {
-            influence: config.influence_distance,
-            safety: config.safety_distance,
+            influence: self.influence_distance,
+            safety: self.safety_distance,
         };
-        let damper = SelfCollisionDamper::new(model, distances, config.gain).map_err(|e| {
+        let damper = SelfCollisionDamper::new(model, distances, self.gain).map_err(|e| {
             let field = if matches!(&e, ObjectiveError::InvalidParameter { field, .. } if field == "gain") {
                 "gain"
             } else {
@@ -76,6 +142,30 @@ impl SelfCollisionDamper {
             gain,
         })
     }
+
+    /// The default guard over the self-collision pairs of `model`
+    /// ([`DEFAULT_SELF_COLLISION_DISTANCES`], [`DEFAULT_SELF_COLLISION_GAIN`]).
+    pub fn guard(model: &CollisionModel) -> Self {
+        let nv = model.nv();
+        SelfCollisionDamper {
+            pairs: model.self_pairs().pairs().len(),
+            jacobians: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
+            distances: DEFAULT_SELF_COLLISION_DISTANCES,
+            gain: DEFAULT_SELF_COLLISION_GAIN,
+        }
+    }
+
+    /// No rows: the guard turned off, in its place (so that it replaces the default one).
+    pub fn disabled(model: &CollisionModel) -> Self {
+        let mut damper = SelfCollisionDamper::guard(model);
+        damper.pairs = 0;
+        damper
+    }
+
+    /// Whether it writes no rows ([`SelfCollisionDamper::disabled`]).
+    pub fn is_disabled(&self) -> bool {
+        self.pairs == 0
+    }
 }
 
 impl Limit for SelfCollisionDamper {
@@ -84,7 +174,7 @@ impl Limit for SelfCollisionDamper {
     }
 
     fn collision_reach(&self) -> Option<f64> {
-        Some(self.distances.influence)
+        (self.pairs > 0).then_some(self.distances.influence)
     }
 
     fn rows(&self) -> usize {
