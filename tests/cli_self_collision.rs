@@ -231,3 +231,59 @@ fn self_collision_is_guarded_unless_turned_off() {
     assert!(own["min"].as_f64().unwrap() < 0.0, "{own}");
     assert!(printed.contains("samples in penetration"), "{printed}");
 }
+
+/// `inspect --pairs`: every kept pair's distance with its links and closest points, closest
+/// first as text, in pair order as JSON; the smallest is the run's self clearance at `q0`.
+#[test]
+fn inspect_lists_every_pair_distance() {
+    let q = "0,0,0,0.15,0.2,-1.3,0.3,2.0,0.0,1.2,0";
+    let json = nullspace(&[
+        "inspect",
+        "robots/tiago-like/robot.toml",
+        "--q",
+        q,
+        "--pairs",
+        "--json",
+    ]);
+    let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let pairs = value["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 11, "{json}");
+    for pair in pairs {
+        let point = |k: usize| {
+            nalgebra::Vector3::from_iterator((0..3).map(|i| pair["points"][k][i].as_f64().unwrap()))
+        };
+        let distance = pair["distance"].as_f64().unwrap();
+        assert!(distance <= (point(0) - point(1)).norm() + 1e-9, "{pair}");
+    }
+    assert!(
+        pairs
+            .iter()
+            .any(|p| p["links"] == serde_json::json!(["arm_3_link", "arm_5_link"]))
+    );
+    let text = nullspace(&[
+        "inspect",
+        "robots/tiago-like/robot.toml",
+        "--q",
+        q,
+        "--pairs",
+    ]);
+    assert!(
+        text.starts_with("self-collision pairs of tiago-like (11), closest first"),
+        "{text}"
+    );
+    let distances: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().nth(3).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(distances.len(), 11);
+    assert!(distances.windows(2).all(|w| w[0] <= w[1]), "{text}");
+    // A robot without self-collision says why.
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_nullspace"))
+        .args(["inspect", "robots/akasha/robot.toml", "--pairs"])
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("self-collision off"));
+}

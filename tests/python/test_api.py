@@ -333,3 +333,27 @@ def test_rate_limits_are_held_from_the_history_given() -> None:
         assert (change <= acceleration * (1 + 1e-9)).all() == bounded, change
     with pytest.raises(ValueError, match="command has 3 values"):
         controller.set_command_history([0.0, 0.0, 0.0])
+
+
+def test_pair_distances_equal_the_command_line(cli: Path) -> None:
+    manifest = ROOT / "robots/tiago-like/robot.toml"
+    robot = nullspace.Robot.load(manifest)
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        q = random_configuration(robot, rng)
+        printed = subprocess.run(
+            [str(cli), "inspect", str(manifest), "--q", ",".join(repr(float(x)) for x in q), "--pairs", "--json"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        pairs = robot.distances(q)
+        assert pairs == json.loads(printed)["pairs"]
+        assert len(pairs) == 11
+        for pair in pairs:
+            a, b = (np.array(p) for p in pair["points"])
+            # A certified lower bound: never farther than the two closest points are.
+            assert pair["distance"] <= np.linalg.norm(a - b) + 1e-9
+            assert pair["links"][0] != pair["links"][1]
+    with pytest.raises(ValueError, match="self-collision off"):
+        nullspace.Robot.load(ROOT / "robots/akasha/robot.toml").distances([0.0] * 6)

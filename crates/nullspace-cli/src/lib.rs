@@ -101,6 +101,10 @@ pub enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
+        /// The distance of every kept self-collision pair instead (with the closest points
+        /// and the pair's links; the robot must have self-collision on).
+        #[arg(long)]
+        pairs: bool,
     },
     /// Load a robot and print its chain, coordinates, inputs, limits and collision bodies, or
     /// why it cannot load; skipped mesh shapes are warnings on standard error.
@@ -204,9 +208,25 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
                 no_plots: args.no_plots,
             })
         }
-        Command::Inspect { robot, q, json } => {
+        Command::Inspect {
+            robot,
+            q,
+            json,
+            pairs,
+        } => {
             let robot = robot.load()?;
             let q = commands::inspect::parse_configuration(&robot, q.as_deref())?;
+            if pairs {
+                let value = commands::inspect::pairs_json(&robot, &q)?;
+                return Ok(if json {
+                    format!(
+                        "{}\n",
+                        serde_json::to_string_pretty(&value).unwrap_or_default()
+                    )
+                } else {
+                    commands::inspect::pairs_text(&value)
+                });
+            }
             if json {
                 let value = commands::inspect::inspect_json(&robot, &q)?;
                 Ok(format!(

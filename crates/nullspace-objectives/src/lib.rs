@@ -33,8 +33,8 @@ pub mod tasks;
 #[cfg(feature = "collision")]
 pub use collision::{
     Body, CollisionData, CollisionModel, CollisionView, HullInfo, Obstacle, ObstacleConfig,
-    ObstacleShape, Proximity, SelfClearance, SelfPair, SelfPairs, SelfProximity, THICKENING,
-    WitnessScratch,
+    ObstacleShape, PairDistance, Proximity, SelfClearance, SelfPair, SelfPairs, SelfProximity,
+    THICKENING, WitnessScratch,
 };
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;

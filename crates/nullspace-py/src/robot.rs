@@ -305,6 +305,43 @@ impl PyRobot {
             .call_method1("loads", (value.to_string(),))
     }
 
+    /// The distance of every kept self-collision pair at `q` (however far apart), in pair
+    /// order: dicts with `links` (the two link names), `bodies`, `distance` (m, a certified
+    /// lower bound, negative in overlap), `points` (the two closest points, world) and
+    /// `normal` (from the first body towards the second). A robot with self-collision off is a
+    /// `ValueError`.
+    fn distances<'py>(&self, py: Python<'py>, q: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = self.coordinates(&q)?;
+        let robot = self.robot.as_ref();
+        if robot.self_collision().is_none() {
+            return Err(PyValueError::new_err(format!(
+                "robot `{}` has self-collision off: give its manifest an SRDF ([collision] srdf), \
+                 self_exclude or self_collision = true",
+                robot.name()
+            )));
+        }
+        let collision = nullspace_objectives::CollisionModel::new(robot, Vec::new())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let pairs = collision
+            .pair_distances(robot, &q)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let point = |p: &nalgebra::Vector3<f64>| [p.x, p.y, p.z];
+        let value: Vec<serde_json::Value> = pairs
+            .iter()
+            .map(|p| {
+                serde_json::json!({
+                    "links": p.links,
+                    "bodies": p.bodies,
+                    "distance": p.distance,
+                    "points": [point(&p.points[0]), point(&p.points[1])],
+                    "normal": point(&p.normal),
+                })
+            })
+            .collect();
+        py.import("json")?
+            .call_method1("loads", (serde_json::Value::from(value).to_string(),))
+    }
+
     /// The coordinates after inputs `v` held for `dt` (the `exact` or `euler` plant).
     #[pyo3(signature = (q, v, dt, method="exact"))]
     fn integrate<'py>(

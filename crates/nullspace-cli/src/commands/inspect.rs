@@ -118,3 +118,90 @@ pub fn inspect_text(robot: &Robot, q: &[f64]) -> Result<String, CliError> {
     }
     Ok(out)
 }
+
+/// `nullspace inspect --pairs --json`: every kept self-collision pair's distance at `q`, with
+/// its links, bodies, closest points and normal (docs/scenario-format.md).
+pub fn pairs_json(robot: &Robot, q: &[f64]) -> Result<serde_json::Value, CliError> {
+    if robot.self_collision().is_none() {
+        return Err(CliError::Option {
+            option: "--pairs",
+            message: format!(
+                "robot `{}` has self-collision off: give its manifest an SRDF ([collision] \
+                 srdf), self_exclude or self_collision = true",
+                robot.name()
+            ),
+        });
+    }
+    let collision = nullspace_objectives::CollisionModel::new(robot, Vec::new()).map_err(|e| {
+        CliError::Option {
+            option: "--pairs",
+            message: e.to_string(),
+        }
+    })?;
+    let pairs = collision
+        .pair_distances(robot, q)
+        .map_err(|e| CliError::Option {
+            option: "--q",
+            message: e.to_string(),
+        })?;
+    let point = |p: &nalgebra::Vector3<f64>| [p.x, p.y, p.z];
+    Ok(json!({
+        "robot": robot.name(),
+        "coordinates": robot.coordinate_names(),
+        "q": q,
+        "pairs": pairs.iter().map(|p| json!({
+            "links": p.links,
+            "bodies": p.bodies,
+            "distance": p.distance,
+            "points": [point(&p.points[0]), point(&p.points[1])],
+            "normal": point(&p.normal),
+        })).collect::<Vec<_>>(),
+    }))
+}
+
+/// `nullspace inspect --pairs`: the same pairs for a person, closest first.
+pub fn pairs_text(value: &serde_json::Value) -> String {
+    let mut out = String::new();
+    let empty = Vec::new();
+    let pairs = value["pairs"].as_array().unwrap_or(&empty);
+    let mut rows: Vec<(String, f64, String)> = pairs
+        .iter()
+        .map(|p| {
+            let links = format!(
+                "{} - {}",
+                p["links"][0].as_str().unwrap_or("?"),
+                p["links"][1].as_str().unwrap_or("?")
+            );
+            let point = |k: usize| {
+                let c: Vec<String> = (0..3)
+                    .map(|i| {
+                        nullspace_fmt::Fixed(p["points"][k][i].as_f64().unwrap_or(f64::NAN), 4)
+                            .to_string()
+                    })
+                    .collect();
+                format!("[{}]", c.join(", "))
+            };
+            (
+                links,
+                p["distance"].as_f64().unwrap_or(f64::NAN),
+                format!("{} {}", point(0), point(1)),
+            )
+        })
+        .collect();
+    rows.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let width = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+    let _ = writeln!(
+        out,
+        "self-collision pairs of {} ({}), closest first: distance (m), closest points (m, world)",
+        value["robot"].as_str().unwrap_or("?"),
+        rows.len()
+    );
+    for (links, distance, points) in rows {
+        let _ = writeln!(
+            out,
+            "  {links:<width$}  {:>8}  {points}",
+            nullspace_fmt::Fixed(distance, 4).to_string()
+        );
+    }
+    out
+}

@@ -15,6 +15,7 @@ mod config;
 mod data;
 mod hull;
 mod model;
+mod pairs;
 mod self_pairs;
 mod witness;
 
@@ -22,6 +23,7 @@ pub use config::ObstacleConfig;
 pub use data::{CollisionData, CollisionView, SelfClearance};
 pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
+pub use pairs::PairDistance;
 pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
 pub use witness::WitnessScratch;
 

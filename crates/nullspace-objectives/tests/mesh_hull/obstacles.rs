@@ -106,7 +106,9 @@ proptest! {
         prop_assert!(border > 0.0);
         let (hull, exact) = obstacle_distances(mesh, origin(), &exact, point);
         prop_assert!(hull <= exact + 1e-7, "hull {hull}, mesh {exact}");
-        prop_assert!(hull >= exact - border - 1e-7, "hull {hull}, mesh {exact}, border {border}");
+        // Distances are certified lower bounds: a rounded hull's may sit a few micrometres
+        // below its true distance (docs/objectives.md).
+        prop_assert!(hull >= exact - border - 1e-5, "hull {hull}, mesh {exact}, border {border}");
     }
 }
 

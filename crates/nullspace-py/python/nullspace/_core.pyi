@@ -37,6 +37,15 @@ _ArrayLike = npt.ArrayLike
 _FloatArray = npt.NDArray[np.float64]
 _StrPath = Union[str, PathLike[str]]
 
+class PairDistance(TypedDict):
+    """One kept self-collision pair at a configuration (`Robot.distances`)."""
+
+    links: list[str]
+    bodies: list[int]
+    distance: float
+    points: list[list[float]]
+    normal: list[float]
+
 class NullspaceError(Exception):
     """Base class of every error raised by nullspace; the message is the Rust error's."""
 
@@ -144,6 +153,9 @@ class Robot:
         """Yoshikawa's manipulability of the tool's position rows, sqrt(det(J J^T))."""
     def inspect(self, q: _ArrayLike) -> dict[str, Any]:
         """The object `nullspace inspect ROBOT --q ... --json` prints."""
+    def distances(self, q: _ArrayLike) -> list[PairDistance]:
+        """The distance of every kept self-collision pair at `q`, in pair order (a robot with
+        self-collision off raises ValueError)."""
     def integrate(
         self,
         q: _ArrayLike,
