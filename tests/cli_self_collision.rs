@@ -29,9 +29,15 @@ fn check_lists_the_pairs_the_srdf_and_the_tree_leave() {
     // Adjacent (through the bodiless arm_2_link) and SRDF pairs are not listed.
     assert!(!listed("arm_1_link", "arm_3_link"), "{out}");
     assert!(!listed("arm_5_link", "arm_7_link"), "{out}");
-    // A robot without self-collision says so.
+    // A robot without self-collision says so, and every URDF shape it does not use is listed
+    // with why (AKASHA's base cylinder: its manifest's footprint replaces it).
     let akasha = nullspace(&["check", "robots/akasha/robot.toml"]);
     assert!(akasha.contains("self-collision: off"), "{akasha}");
+    assert!(
+        akasha.contains("collision shapes not used (1 on 1 links):")
+            && akasha.contains("base_link 1 x, replaced by the manifest's footprint"),
+        "{akasha}"
+    );
 }
 
 fn summary(dir: &Path, solver: &str) -> serde_json::Value {

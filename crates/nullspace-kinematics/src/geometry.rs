@@ -129,6 +129,49 @@ impl std::fmt::Debug for MeshPoints {
     }
 }
 
+/// A URDF link's `<collision>` shapes the robot does not use, and why
+/// ([`Robot::unused_collisions`](crate::Robot::unused_collisions), listed by `nullspace check`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnusedCollision {
+    /// The link, as the URDF names it.
+    pub link: String,
+    /// How many `<collision>` elements it has.
+    pub shapes: usize,
+    /// Why they are not used.
+    pub reason: UnusedReason,
+}
+
+/// Why a link's collision shapes are not used.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum UnusedReason {
+    /// The link is not on the robot's chain: the joint named moves it (a gripper finger, a
+    /// wheel) and is not a joint of the model, so where the link is cannot be known.
+    OffChain {
+        /// The URDF joint whose child the link is (`None` for a link no joint reaches).
+        joint: Option<String>,
+    },
+    /// The manifest's `[collision] footprint` covers the shape's centre on the platform, and
+    /// replaces it.
+    ReplacedByFootprint,
+}
+
+impl std::fmt::Display for UnusedReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            UnusedReason::OffChain { joint: Some(joint) } => write!(
+                f,
+                "off the chain: joint `{joint}` is not a joint of the model, so the link's pose is unknown"
+            ),
+            UnusedReason::OffChain { joint: None } => {
+                write!(f, "off the chain: no joint of the URDF reaches it")
+            }
+            UnusedReason::ReplacedByFootprint => {
+                write!(f, "replaced by the manifest's footprint, which covers it")
+            }
+        }
+    }
+}
+
 /// Where a collision shape comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShapeSource {

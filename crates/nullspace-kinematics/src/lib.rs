@@ -51,7 +51,10 @@ pub use files::{
     FileError, MAX_MESH_BYTES, MAX_TEXT_BYTES, MAX_URDF_BYTES, check_regular_file, read_bytes,
     read_text,
 };
-pub use geometry::{CollisionShape, MAX_GEOMETRY_EXTENT, MeshPoints, Primitive, ShapeSource};
+pub use geometry::{
+    CollisionShape, MAX_GEOMETRY_EXTENT, MeshPoints, Primitive, ShapeSource, UnusedCollision,
+    UnusedReason,
+};
 #[cfg(feature = "urdf")]
 pub use joint_limits_file::JointLimitsFile;
 #[cfg(feature = "urdf")]

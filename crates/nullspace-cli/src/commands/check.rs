@@ -180,8 +180,27 @@ fn bodies(out: &mut String, robot: &Robot) -> Result<(), CliError> {
     for [link, kind, size, source] in &rows {
         let _ = writeln!(out, "  {link:<w0$} {kind:<w1$} {size:<w2$} {source}");
     }
+    unused(out, robot);
     self_pairs(out, robot, &model);
     Ok(())
+}
+
+/// The URDF collision shapes the robot does not use, each with why.
+fn unused(out: &mut String, robot: &Robot) {
+    let unused = robot.unused_collisions();
+    if unused.is_empty() {
+        return;
+    }
+    let shapes: usize = unused.iter().map(|u| u.shapes).sum();
+    let _ = writeln!(
+        out,
+        "collision shapes not used ({shapes} on {} links):",
+        unused.len()
+    );
+    let width = unused.iter().map(|u| u.link.len()).max().unwrap_or(0);
+    for u in unused {
+        let _ = writeln!(out, "  {:<width$} {} x, {}", u.link, u.shapes, u.reason);
+    }
 }
 
 /// The self-collision pairs kept, and how many each rule excluded.

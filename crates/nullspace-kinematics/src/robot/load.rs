@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::Robot;
 use crate::JointLimitsFile;
@@ -11,7 +11,7 @@ use crate::urdf::validate::closest;
 use crate::urdf::{MeshOptions, SrdfDocument, UrdfDocument};
 use crate::{
     BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, PairExclusion, Primitive,
-    SelfCollision, ShapeSource,
+    SelfCollision, ShapeSource, UnusedCollision, UnusedReason,
 };
 
 impl Robot {
@@ -88,6 +88,7 @@ impl Robot {
         let mut robot = Robot::new(doc.robot.name.clone(), base, chain);
         robot.collision = geometry.shapes;
         robot.warnings = geometry.warnings;
+        robot.unused_collisions = geometry.unused;
         robot.tips = Vec::new();
         for tip in tips {
             if !robot.tips.iter().any(|t| t == tip) {
@@ -205,8 +206,41 @@ impl Robot {
         spec: &CollisionSpec,
     ) -> Result<(), KinematicsError> {
         if let Some(footprint) = &spec.footprint {
-            // The footprint replaces whatever the URDF put on the base link.
-            self.collision.retain(|s| s.link != 0);
+            // The footprint replaces the URDF shapes of the platform it covers: on links that
+            // move with the base link (the base mesh is often on `base_link` under
+            // `base_footprint`), a shape whose centre lies inside its cylinder. Shapes above it
+            // (a torso column on the platform) stay.
+            let covered = |shape: &CollisionShape| {
+                let link = &self.chain.links[shape.link];
+                if shape.source != ShapeSource::Urdf || (shape.link != 0 && link.joint.is_some()) {
+                    return false;
+                }
+                let offset = if shape.link == 0 {
+                    Isometry3::identity()
+                } else {
+                    link.offset
+                };
+                let c = offset * shape.origin * Point3::from(shape_centre(shape));
+                let radial = ((c.x - footprint.offset[0]).powi(2)
+                    + (c.y - footprint.offset[1]).powi(2))
+                .sqrt();
+                radial <= footprint.radius && c.z >= -1e-9 && c.z <= footprint.height
+            };
+            let mut replaced: Vec<(String, usize)> = Vec::new();
+            for shape in self.collision.iter().filter(|s| covered(s)) {
+                let name = self.chain.links[shape.link].name.clone();
+                match replaced.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, count)) => *count += 1,
+                    None => replaced.push((name, 1)),
+                }
+            }
+            self.collision.retain(|s| !covered(s));
+            self.unused_collisions
+                .extend(replaced.into_iter().map(|(link, shapes)| UnusedCollision {
+                    link,
+                    shapes,
+                    reason: UnusedReason::ReplacedByFootprint,
+                }));
             self.collision.push(CollisionShape {
                 link: 0,
                 origin: Isometry3::translation(
@@ -355,4 +389,24 @@ fn self_collision_rules(
         }
     }
     Ok(rules)
+}
+
+/// The centre of a shape in its own frame: the middle of a mesh's points' box, the origin of
+/// a primitive.
+fn shape_centre(shape: &CollisionShape) -> Vector3<f64> {
+    match &shape.primitive {
+        Primitive::Mesh(mesh) => {
+            let points = mesh.points();
+            let Some(first) = points.first() else {
+                return Vector3::zeros();
+            };
+            let (lo, hi) = points
+                .iter()
+                .fold((first.coords, first.coords), |(lo, hi), p| {
+                    (lo.inf(&p.coords), hi.sup(&p.coords))
+                });
+            (lo + hi) / 2.0
+        }
+        _ => Vector3::zeros(),
+    }
 }

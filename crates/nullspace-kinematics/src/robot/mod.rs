@@ -5,7 +5,7 @@ use nalgebra::{DVector, Isometry3, Matrix6xX, Vector3};
 use crate::model::{KinematicModel, KinematicsData, Limits};
 use crate::{
     BaseKind, Chain, CollisionShape, DifferentialDrive, KinematicsError, LoadWarning,
-    SelfCollision, ShapeSource,
+    SelfCollision, ShapeSource, UnusedCollision,
 };
 
 mod limits;
@@ -55,6 +55,8 @@ pub struct Robot {
     collision: Vec<CollisionShape>,
     /// What loading did without (skipped meshes).
     warnings: Vec<LoadWarning>,
+    /// URDF collision shapes not used, with why (off the chain, replaced by the footprint).
+    unused_collisions: Vec<UnusedCollision>,
     /// The wheels of a differential-drive base.
     drive: Option<DifferentialDrive>,
     /// Acceleration limits per input, when any is declared.
@@ -116,6 +118,7 @@ impl Robot {
             limits,
             collision: Vec::new(),
             warnings: Vec::new(),
+            unused_collisions: Vec::new(),
             drive: None,
             acceleration: None,
             jerk: None,
@@ -217,6 +220,13 @@ impl Robot {
     /// error; empty for a robot built by hand.
     pub fn warnings(&self) -> &[LoadWarning] {
         &self.warnings
+    }
+
+    /// The URDF links whose `<collision>` shapes the robot does not use, with why: links off
+    /// the chain (a gripper's fingers, wheels: their joints are not the model's) and shapes the
+    /// manifest's footprint replaces. `nullspace check` lists them.
+    pub fn unused_collisions(&self) -> &[UnusedCollision] {
+        &self.unused_collisions
     }
 
     /// The platform footprint declared in the manifest, if any.

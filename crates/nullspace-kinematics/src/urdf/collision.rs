@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use super::{MeshOptions, UrdfDocument, pose};
 use crate::{
     Chain, CollisionShape, KinematicsError, LoadWarning, MeshIssue, MeshPoints, Primitive,
-    ShapeSource,
+    ShapeSource, UnusedCollision, UnusedReason,
 };
 
 /// The collision shapes of a chain's links, and the meshes that could not be used.
@@ -18,6 +18,8 @@ pub struct CollisionGeometry {
     /// One per mesh skipped (missing, unreadable, corrupt, empty); empty with
     /// [`MeshOptions::strict`], which makes each an error instead.
     pub warnings: Vec<LoadWarning>,
+    /// The links with `<collision>` elements that are not on the chain, with why.
+    pub unused: Vec<UnusedCollision>,
 }
 
 impl UrdfDocument {
@@ -117,6 +119,28 @@ impl UrdfDocument {
                 });
             }
         }
-        Ok(CollisionGeometry { shapes, warnings })
+        let unused = self
+            .robot
+            .links
+            .iter()
+            .filter(|l| !l.collision.is_empty() && !chain.links.iter().any(|c| c.name == l.name))
+            .map(|l| UnusedCollision {
+                link: l.name.clone(),
+                shapes: l.collision.len(),
+                reason: UnusedReason::OffChain {
+                    joint: self
+                        .robot
+                        .joints
+                        .iter()
+                        .find(|j| j.child.link == l.name)
+                        .map(|j| j.name.clone()),
+                },
+            })
+            .collect();
+        Ok(CollisionGeometry {
+            shapes,
+            warnings,
+            unused,
+        })
     }
 }

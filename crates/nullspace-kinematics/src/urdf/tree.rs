@@ -139,6 +139,36 @@ impl UrdfDocument {
                 placed.insert(&joint.child.link, links.len() - 1);
             }
         }
+        // Links fixed to the tree off the tips' paths (a torso column, a palm, sensors) move
+        // with their parent: their pose is known, so their frames and collision shapes are
+        // the tree's too. Links below a joint the model does not have (fingers, wheels) stay
+        // out ([`Robot::unused_collisions`](crate::Robot::unused_collisions) lists them).
+        loop {
+            let before = links.len();
+            for joint in &self.robot.joints {
+                if joint.joint_type != urdf_rs::JointType::Fixed
+                    || placed.contains_key(joint.child.link.as_str())
+                {
+                    continue;
+                }
+                let Some(parent) = placed
+                    .get(joint.parent.link.as_str())
+                    .and_then(|&i| links.get(i))
+                else {
+                    continue;
+                };
+                let link = ChainLink {
+                    name: joint.child.link.clone(),
+                    joint: parent.joint,
+                    offset: parent.offset * self.origin(joint)?,
+                };
+                links.push(link);
+                placed.insert(&joint.child.link, links.len() - 1);
+            }
+            if links.len() == before {
+                break;
+            }
+        }
         let tip = placed
             .get(primary)
             .and_then(|&i| links.get(i))
