@@ -293,3 +293,81 @@ fn inspect_lists_every_pair_distance() {
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("self-collision off"));
 }
+
+/// `nullspace srdf`: MoveIt's setup-assistant classification over seeded samples, the same
+/// file for the same seed; the file loads back as the robot's SRDF, leaving exactly the pairs
+/// the command says are left to check.
+#[test]
+fn srdf_generates_a_deterministic_srdf_that_loads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("first.srdf");
+    let second = dir.path().join("second.srdf");
+    let args = |out: &Path| {
+        vec![
+            "srdf".to_string(),
+            "robots/tiago-like/robot.toml".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+            "--samples".into(),
+            "2000".into(),
+            "--seed".into(),
+            "3".into(),
+        ]
+    };
+    let strings = args(&first);
+    let printed = nullspace(&strings.iter().map(String::as_str).collect::<Vec<_>>());
+    let strings = args(&second);
+    nullspace(&strings.iter().map(String::as_str).collect::<Vec<_>>());
+    let text = std::fs::read_to_string(&first).unwrap();
+    assert_eq!(text, std::fs::read_to_string(&second).unwrap());
+    assert!(
+        text.contains(
+            r#"<disable_collisions link1="arm_3_link" link2="arm_4_link" reason="Adjacent"/>"#
+        ),
+        "{text}"
+    );
+    assert!(text.contains(r#"reason="Never""#), "{text}");
+    // No half-written file is left beside it.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    let left: usize = printed
+        .split(" pairs left to check")
+        .next()
+        .and_then(|head| head.rsplit("; ").next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(printed.lines().count(), left + 1, "{printed}");
+    // The robot with this SRDF instead of its own keeps exactly those pairs.
+    let manifest = std::fs::read_to_string(Path::new(ROOT).join("robots/tiago-like/robot.toml"))
+        .unwrap()
+        .replace(
+            "urdf = \"tiago_like.urdf\"",
+            &format!("urdf = \"{ROOT}/robots/tiago-like/tiago_like.urdf\""),
+        )
+        .replace(
+            "mesh_paths = [\"..\"]",
+            &format!("mesh_paths = [\"{ROOT}/robots\"]"),
+        )
+        .replace("srdf = \"tiago_like.srdf\"", "srdf = \"first.srdf\"");
+    std::fs::write(dir.path().join("robot.toml"), manifest).unwrap();
+    let check = nullspace(&["check", dir.path().join("robot.toml").to_str().unwrap()]);
+    assert!(
+        check.contains(&format!("self-collision pairs ({left} kept;")),
+        "{check}\n{printed}"
+    );
+    let pair = |line: &str| {
+        let mut links: Vec<String> = line.split(" - ").map(|l| l.trim().to_string()).collect();
+        links.sort();
+        links
+    };
+    let kept: Vec<Vec<String>> = check
+        .lines()
+        .skip_while(|l| !l.starts_with("self-collision pairs"))
+        .skip(1)
+        .filter(|l| l.contains(" - "))
+        .map(pair)
+        .collect();
+    for line in printed.lines().skip(1) {
+        assert!(kept.contains(&pair(line)), "{line} not kept:\n{check}");
+    }
+}

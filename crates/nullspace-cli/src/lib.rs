@@ -113,6 +113,25 @@ pub enum Command {
         #[command(flatten)]
         robot: RobotArgs,
     },
+    /// Write an SRDF for a robot without one, as MoveIt's setup assistant does: every pair of
+    /// links with collision bodies over seeded random configurations, pairs adjacent, in
+    /// collision at the default configuration, always (95% of samples) or never in collision
+    /// written as <disable_collisions> with their reason; the same robot, samples and seed
+    /// give the same file.
+    Srdf {
+        /// The robot and its chain.
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The SRDF file to write (written whole or not at all).
+        #[arg(long)]
+        out: PathBuf,
+        /// Configurations sampled.
+        #[arg(long, default_value_t = 10_000)]
+        samples: usize,
+        /// Seed of the samples.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Time your own control step, to pick a control rate: median, p99 and max per case.
     ///
     /// A scenario: its controller, built as `run` builds it, is timed step by step along the
@@ -238,6 +257,12 @@ pub fn execute(cli: Cli) -> Result<String, CliError> {
             }
         }
         Command::Check { robot } => commands::check::check_text(&robot.load()?),
+        Command::Srdf {
+            robot,
+            out,
+            samples,
+            seed,
+        } => commands::srdf::write_srdf(&robot.load()?, &robot.robot, &out, samples, seed),
         Command::Bench {
             target,
             base,

@@ -32,9 +32,9 @@ pub mod tasks;
 
 #[cfg(feature = "collision")]
 pub use collision::{
-    Body, CollisionData, CollisionModel, CollisionView, HullInfo, Obstacle, ObstacleConfig,
-    ObstacleShape, PairDistance, Proximity, SelfClearance, SelfPair, SelfPairs, SelfProximity,
-    THICKENING, WitnessScratch,
+    ALWAYS_SHARE, Body, CollisionData, CollisionModel, CollisionView, DisableReason, DisabledPair,
+    GeneratedSrdf, HullInfo, Obstacle, ObstacleConfig, ObstacleShape, PairDistance, Proximity,
+    SelfClearance, SelfPair, SelfPairs, SelfProximity, THICKENING, WitnessScratch, generate_srdf,
 };
 pub use config::{BuildContext, ConstantEvaluator, LimitConfig, ObjectiveConfig, Scalar, finite};
 pub use context::StepContext;

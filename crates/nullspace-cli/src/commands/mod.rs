@@ -6,4 +6,5 @@ pub mod compare;
 pub mod inspect;
 pub mod report;
 pub mod run;
+pub mod srdf;
 pub mod sweep;

@@ -17,6 +17,7 @@ mod hull;
 mod model;
 mod pairs;
 mod self_pairs;
+mod srdf;
 mod witness;
 
 pub use config::ObstacleConfig;
@@ -25,6 +26,7 @@ pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
 pub use pairs::PairDistance;
 pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
+pub use srdf::{ALWAYS_SHARE, DisableReason, DisabledPair, GeneratedSrdf, generate_srdf};
 pub use witness::WitnessScratch;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};

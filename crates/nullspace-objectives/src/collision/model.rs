@@ -368,6 +368,37 @@ impl CollisionModel {
         }
     }
 
+    /// The signed distance (a certified lower bound) between bodies `a` and `b` at world poses
+    /// `pose_a` and `pose_b`, or `None` when their bounding spheres are farther apart than
+    /// `within` (then the bodies are too).
+    pub fn body_distance(
+        &self,
+        a: usize,
+        pose_a: &Isometry3<f64>,
+        b: usize,
+        pose_b: &Isometry3<f64>,
+        within: f64,
+    ) -> Option<f64> {
+        let (ba, bb) = (self.bodies.get(a)?, self.bodies.get(b)?);
+        let (ca, cb) = (pose_a * ba.sphere.0, pose_b * bb.sphere.0);
+        if (ca - cb).norm() - ba.sphere.1 - bb.sphere.1 > within {
+            return None;
+        }
+        let (pa, pb) = (to_pose(pose_a), to_pose(pose_b));
+        let contact =
+            query::contact(&pa, ba.shape.as_ref(), &pb, bb.shape.as_ref(), within).ok()??;
+        let reach = ca.coords.norm() + ba.sphere.1 + cb.coords.norm() + bb.sphere.1;
+        Some(certified_distance(
+            &pa,
+            ba.shape.as_ref(),
+            &pb,
+            bb.shape.as_ref(),
+            contact.normal1,
+            contact.dist,
+            reach,
+        ))
+    }
+
     /// `proximity` with its closest points replaced by the spread witnesses
     /// ([`WitnessScratch`]): where a repulsion pushes so that its push does not jump as faces
     /// turn parallel. `spread` (m) 0 keeps the closest points.
