@@ -273,3 +273,27 @@ fn the_grippers_meet_at_a_box_in_front() {
     assert!(lz.dot(&-Vector3::y()) > 0.999 && rz.dot(&Vector3::y()) > 0.999);
     assert!((l.rotation * Vector3::x()).dot(&-Vector3::z()) > 0.999);
 }
+
+/// Choosing the other arm's flange as the tool (`inspect --tip right_tcp`) keeps the
+/// manifest's coordinates and their order: the same `q` is the same robot pose, and the tool is
+/// the right flange where the default robot has it.
+#[test]
+fn another_tip_keeps_the_manifests_coordinates() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../robots/dual-panda/robot.toml"
+    );
+    let default = Robot::from_manifest(path).unwrap();
+    let right = Robot::from_manifest_with(path, None, Some("right_tcp")).unwrap();
+    assert_eq!(default.coordinate_names(), right.coordinate_names());
+    assert_eq!(right.tip_links()[0], "right_tcp");
+    let q: Vec<f64> = (0..default.nq()).map(|i| 0.1 * i as f64 - 0.7).collect();
+    let (mut a, mut b) = (default.new_data(), right.new_data());
+    default.compute(&q, &mut a).unwrap();
+    right.compute(&q, &mut b).unwrap();
+    let link = default.link_index("right_tcp").unwrap();
+    let expected = KinematicModel::link_pose(&default, &a, &q, link).unwrap();
+    let tool = b.tool();
+    assert!((tool.translation.vector - expected.translation.vector).norm() < 1e-12);
+    assert!(tool.rotation.angle_to(&expected.rotation) < 1e-12);
+}

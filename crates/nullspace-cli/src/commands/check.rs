@@ -60,15 +60,20 @@ pub fn check_text(robot: &Robot) -> Result<String, CliError> {
             JointKind::Prismatic => "prismatic",
         };
         let t = joint.origin.translation.vector;
+        let (roll, pitch, yaw) = joint.origin.rotation.euler_angles();
         let a = joint.axis;
         let _ = writeln!(
             out,
-            "  {:<width$} {:<9} origin [{}, {}, {}] axis [{:.3}, {:.3}, {:.3}]",
+            "  {:<width$} {:<9} origin xyz [{}, {}, {}] rpy [{}, {}, {}] axis [{:.3}, {:.3}, {:.3}]",
             joint.name,
             kind,
             Fixed(t.x, 4),
             Fixed(t.y, 4),
             Fixed(t.z, 4),
+            // + 0.0 prints -0 as 0.
+            Fixed(roll + 0.0, 4),
+            Fixed(pitch + 0.0, 4),
+            Fixed(yaw + 0.0, 4),
             a.x,
             a.y,
             a.z
@@ -230,14 +235,22 @@ fn self_pairs(out: &mut String, robot: &Robot, model: &CollisionModel) {
         let index = model.bodies()[body].link;
         robot.link_names().get(index).cloned().unwrap_or_default()
     };
-    let names: Vec<(String, String)> = pairs
-        .pairs()
-        .iter()
-        .map(|p| (link(p.a), link(p.b)))
-        .collect();
-    let width = names.iter().map(|(a, _)| a.len()).max().unwrap_or(0);
-    for (a, b) in &names {
-        let _ = writeln!(out, "  {a:<width$} - {b}");
+    // One line per link pair, with how many body pairs it holds when more than one.
+    let mut names: Vec<(String, String, usize)> = Vec::new();
+    for p in pairs.pairs() {
+        let (a, b) = (link(p.a), link(p.b));
+        match names.iter_mut().find(|(x, y, _)| *x == a && *y == b) {
+            Some((_, _, count)) => *count += 1,
+            None => names.push((a, b, 1)),
+        }
+    }
+    let width = names.iter().map(|(a, _, _)| a.len()).max().unwrap_or(0);
+    for (a, b, count) in &names {
+        if *count > 1 {
+            let _ = writeln!(out, "  {a:<width$} - {b} ({count} body pairs)");
+        } else {
+            let _ = writeln!(out, "  {a:<width$} - {b}");
+        }
     }
 }
 

@@ -9,7 +9,22 @@ use nullspace_sim::{Metrics, PlantKind, SimulationLog, TaskMetrics};
 
 use crate::scenario::Scenario;
 use crate::{CliError, output};
-use nullspace_fmt::{Fixed, Number};
+use nullspace_fmt::{Fixed, Number, Significant};
+
+/// An error figure with three significant digits, in scientific form below 1e-3 (`4.42e-6`),
+/// so that a small error reads as what it is rather than as `0.0000`.
+struct Small(f64);
+
+impl std::fmt::Display for Small {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x != 0.0 && x.is_finite() && x.abs() < 1e-3 {
+            write!(f, "{x:.2e}")
+        } else {
+            write!(f, "{}", Significant(x, 3))
+        }
+    }
+}
 
 /// Options of `nullspace run`.
 #[derive(Debug, Clone, Default)]
@@ -171,7 +186,7 @@ fn settled(stats: &nullspace_sim::ErrorStats, unit: &str) -> String {
         Some(max) => format!(
             "max after {} s {} {unit}",
             Fixed(stats.settle_time, 1),
-            Fixed(max, 6)
+            Small(max)
         ),
         None => format!(
             "(run shorter than the {} s settling time)",
@@ -207,8 +222,8 @@ fn task_lines(m: &Metrics) -> String {
             "  task {name:<11} priority {}, {}: error max {} {unit}   final {} {unit}   {}   met {:.0}%\n",
             task.priority,
             task.kind,
-            Fixed(e.max, 4),
-            Fixed(e.r#final, 6),
+            Small(e.max),
+            Small(e.r#final),
             settled(e, &unit),
             100.0 * task.met_share
         );
@@ -229,30 +244,46 @@ pub fn human_summary(s: &Summary) -> String {
             format!(" [{}]", parts.join(", "))
         }
     };
+    // A stack says so, with its tasks' kinds and levels; a single task its kind.
+    let task = match &m.tasks {
+        Some(tasks) if tasks.len() > 1 => {
+            let levels = tasks.values().map(|t| t.priority).max().unwrap_or(1);
+            let kinds: Vec<String> = tasks_by_priority(m)
+                .into_iter()
+                .map(|(name, t)| format!("{name} ({}, level {})", t.kind, t.priority))
+                .collect();
+            format!(
+                "stack of {} tasks on {levels} level{}: {}",
+                tasks.len(),
+                if levels == 1 { "" } else { "s" },
+                kinds.join(", ")
+            )
+        }
+        _ => format!("{} task", s.task),
+    };
     let mut out = format!(
-        "{} — robot {}, solver {}, plant {}, {} task, T0 = {} s, {} steps ({} s)\n",
+        "{} — robot {}, solver {}, plant {}, {task}, T0 = {} s, {} steps ({} s)\n",
         s.scenario,
         s.robot,
         s.solver,
         s.plant,
-        s.task,
         Number(s.period),
         s.steps,
         Number(s.duration)
     );
     out += &format!(
         "  tracking error   max {} m   rms {} m   final {} m   {}\n",
-        Fixed(e.max, 4),
-        Fixed(e.rms, 4),
-        Fixed(e.r#final, 6),
+        Small(e.max),
+        Small(e.rms),
+        Small(e.r#final),
         settled(e, "m")
     );
     if let Some(o) = &m.orientation_error {
         out += &format!(
             "  orientation err  max {} rad   rms {} rad   final {} rad   {}\n",
-            Fixed(o.max, 4),
-            Fixed(o.rms, 4),
-            Fixed(o.r#final, 6),
+            Small(o.max),
+            Small(o.rms),
+            Small(o.r#final),
             settled(o, "rad")
         );
     }

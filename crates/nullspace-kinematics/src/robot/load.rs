@@ -82,7 +82,29 @@ impl Robot {
         base: BaseKind,
         options: &MeshOptions,
     ) -> Result<Self, KinematicsError> {
-        let chain = doc.tree(base_link, tips)?;
+        let Some(&tool) = tips.first() else {
+            return Err(KinematicsError::MissingTipLink {
+                path: doc.path.clone(),
+            });
+        };
+        Robot::from_urdf_tree_with(doc, base_link, tool, tips, base, options)
+    }
+
+    /// [`Robot::from_urdf_tips_with`] with the tool link `tool` and the coordinates in the order
+    /// of the tips `order` ([`UrdfDocument::tree_with_tool`]).
+    pub fn from_urdf_tree_with(
+        doc: &UrdfDocument,
+        base_link: &str,
+        tool: &str,
+        order: &[&str],
+        base: BaseKind,
+        options: &MeshOptions,
+    ) -> Result<Self, KinematicsError> {
+        let chain = doc.tree_with_tool(base_link, tool, order)?;
+        let tips: Vec<&str> = std::iter::once(tool)
+            .chain(order.iter().copied().filter(|t| *t != tool))
+            .collect();
+        let tips = tips.as_slice();
         check_joint_names(doc, &chain, base)?;
         let geometry = doc.collision_shapes(&chain, options)?;
         let mut robot = Robot::new(doc.robot.name.clone(), base, chain);
@@ -115,6 +137,8 @@ impl Robot {
     ) -> Result<Self, KinematicsError> {
         let path = path.as_ref();
         let mut manifest = RobotManifest::read(path)?;
+        // The coordinates keep the manifest's order whichever tip is the tool.
+        let order = manifest.tip_list();
         if let Some(tip) = tip_link {
             manifest.tip_link = tip.to_string();
         }
@@ -126,8 +150,7 @@ impl Robot {
             Some(link) => link.clone(),
             None => doc.root_link()?.to_string(),
         };
-        let tips = manifest.tip_list();
-        let tips: Vec<&str> = tips.iter().map(String::as_str).collect();
+        let order: Vec<&str> = order.iter().map(String::as_str).collect();
         let options = MeshOptions {
             search_paths: manifest
                 .mesh_paths
@@ -138,8 +161,14 @@ impl Robot {
             strict: manifest.collision.strict_geometry,
             max_hull_vertices: manifest.collision.max_hull_vertices,
         };
-        let mut robot =
-            Robot::from_urdf_tips_with(&doc, &base_link, &tips, manifest.base.kind, &options)?;
+        let mut robot = Robot::from_urdf_tree_with(
+            &doc,
+            &base_link,
+            &manifest.tip_link,
+            &order,
+            manifest.base.kind,
+            &options,
+        )?;
         if let Some(name) = &manifest.name {
             robot.name = name.clone();
         }

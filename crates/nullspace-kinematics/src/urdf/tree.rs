@@ -47,6 +47,27 @@ impl UrdfDocument {
                 path: self.path.clone(),
             });
         };
+        self.tree_with_tool(base_link, primary, tips)
+    }
+
+    /// [`UrdfDocument::tree`] with the tool link `tool` (the chain's tip) and the joints
+    /// ordered by the tips of `order` (the tool's place in it is kept; a tool not in it comes
+    /// last): choosing another tip as the tool does not re-order the coordinates.
+    pub fn tree_with_tool(
+        &self,
+        base_link: &str,
+        tool: &str,
+        order: &[&str],
+    ) -> Result<Chain, KinematicsError> {
+        let primary = tool;
+        let mut ordered: Vec<&str> = order.to_vec();
+        if !order.contains(&tool) {
+            ordered.push(tool);
+        }
+        let tips: Vec<&str> = std::iter::once(tool)
+            .chain(order.iter().copied().filter(|t| *t != tool))
+            .collect();
+        let tips = tips.as_slice();
         let roles = std::iter::once((base_link, "base link"))
             .chain(std::iter::once((primary, "tip link")))
             .chain(tips[1..].iter().map(|&tip| (tip, "tip link (tips)")));
@@ -78,7 +99,7 @@ impl UrdfDocument {
         }];
         // Index into `links` of every link already placed.
         let mut placed: HashMap<&str, usize> = HashMap::from([(base_link, 0)]);
-        for &tip in tips {
+        for &tip in &ordered {
             for joint in self.path_down(base_link, tip, &parent_joint)? {
                 if placed.contains_key(joint.child.link.as_str()) {
                     continue;
