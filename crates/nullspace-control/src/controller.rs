@@ -75,6 +75,9 @@ pub struct TrackingController {
     /// The acceleration limits a limit publishes ([`Limit::acceleration_limits`]), for the
     /// jerk band's braking; refreshed whenever the limits change.
     pub(crate) acceleration_limits: Option<DVector<f64>>,
+    /// Whether any objective or limit reads collision proximities (the step skips the queries
+    /// otherwise); refreshed whenever they change.
+    pub(crate) proximities_read: bool,
     /// The report of the last step.
     pub(crate) report: SolveReport,
 }
@@ -152,6 +155,7 @@ impl TrackingController {
             previous_command: DVector::zeros(nv),
             command_before_previous: DVector::zeros(nv),
             acceleration_limits: None,
+            proximities_read: false,
             report: SolveReport::uncomputed(),
             model,
             task: None,
@@ -253,6 +257,25 @@ impl TrackingController {
         }
     }
 
+    /// Notes whether anything reads proximities, and lets the data look no farther than the
+    /// readers need (a guard replaced by a disabled one leaves no reach behind).
+    fn refresh_proximity_readers(&mut self) {
+        let objectives = self
+            .objectives
+            .iter()
+            .map(|o| o.objective.collision_reach());
+        let limits = self.limits.iter().map(|l| l.limit.collision_reach());
+        let reaches: Vec<f64> = objectives.chain(limits).flatten().collect();
+        self.proximities_read = !reaches.is_empty();
+        #[cfg(feature = "collision")]
+        if let Some((model, data)) = &mut self.collision {
+            let reach = reaches.iter().copied().fold(0.0, f64::max);
+            if reach < data.reach() {
+                *data = CollisionData::new(model, reach);
+            }
+        }
+    }
+
     /// Adds an objective with weight `H_i`.
     pub fn add_objective(
         &mut self,
@@ -269,6 +292,7 @@ impl TrackingController {
         self.require_collision(objective.name(), objective.collision_reach())?;
         self.objectives
             .push(WeightedObjective { weight, objective });
+        self.refresh_proximity_readers();
         Ok(())
     }
 
@@ -293,6 +317,7 @@ impl TrackingController {
 
     /// Sizes the problem's rows for the limits, and checks the shape once (a step does not).
     fn resize_rows(&mut self) -> Result<(), ControlError> {
+        self.refresh_proximity_readers();
         self.acceleration_limits = self
             .limits
             .iter()

@@ -69,12 +69,15 @@ impl TrackingController {
             .with_acceleration_limits(self.acceleration_limits.as_ref());
         ctx.measured_tool = measured_tool.copied();
         #[cfg(feature = "collision")]
+        // Distances only when an objective or a limit reads them: a controller whose
+        // self-collision guard is turned off pays nothing for the robot's pairs.
+        let reads = self.proximities_read;
         let ctx = match &mut self.collision {
-            Some((collision, data)) => {
+            Some((collision, data)) if reads => {
                 data.update(collision, &config);
                 ctx.with_collision(data.view(collision))
             }
-            None => ctx,
+            _ => ctx,
         };
 
         // J and b: every task's rows with its own law, b = (h_d(k+1) - W (h_d(k) - h(k)) - h(k)) / T0.

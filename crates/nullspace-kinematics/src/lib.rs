@@ -66,7 +66,8 @@ pub use robot::{JointLimitUpdate, Robot};
 pub use self_collision::{PairExclusion, SelfCollision};
 #[cfg(feature = "urdf")]
 pub use urdf::{
-    CollisionGeometry, DisabledPair, MAX_XML_DEPTH, MeshOptions, SrdfDocument, UrdfDocument,
+    CollisionGeometry, DEFAULT_MAX_HULL_VERTICES, DisabledPair, MAX_XML_DEPTH, MeshOptions,
+    SrdfDocument, UrdfDocument,
 };
 pub use warning::LoadWarning;
 pub use wheels::{DifferentialDrive, WheelsSpec};

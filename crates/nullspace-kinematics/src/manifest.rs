@@ -347,12 +347,17 @@ impl RobotManifest {
                 });
             }
         }
-        if let Some(max) = self.collision.max_hull_vertices.filter(|m| *m < 4) {
+        if let Some(max) = self
+            .collision
+            .max_hull_vertices
+            .filter(|m| (1..4).contains(m))
+        {
             return Err(KinematicsError::InvalidValue {
                 context: context.clone(),
                 field: "collision.max_hull_vertices".into(),
                 value: max as f64,
-                expected: "at least 4 (a hull needs four vertices), or omit it",
+                expected: "at least 4 (a hull needs four vertices), 0 for exact hulls, or omit it \
+                           for the default cap (64)",
             });
         }
         positive("base.max_angular_velocity", self.base.max_angular_velocity)?;

@@ -159,7 +159,12 @@ impl Robot {
                 .chain(MeshOptions::ros_package_path())
                 .collect(),
             strict: manifest.collision.strict_geometry,
-            max_hull_vertices: manifest.collision.max_hull_vertices,
+            // 0 asks for exact hulls; none given, the default cap.
+            max_hull_vertices: match manifest.collision.max_hull_vertices {
+                Some(0) => None,
+                Some(max) => Some(max),
+                None => Some(crate::DEFAULT_MAX_HULL_VERTICES),
+            },
         };
         let mut robot = Robot::from_urdf_tree_with(
             &doc,

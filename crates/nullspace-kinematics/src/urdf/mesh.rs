@@ -112,7 +112,7 @@ fn stl_for_the_loader(bytes: &[u8]) -> Result<std::borrow::Cow<'_, [u8]>, String
 /// let tried = options.resolve("package://tiago_description/meshes/arm.stl", "/robots".as_ref());
 /// assert!(tried.is_err()); // no such file here
 /// ```
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MeshOptions {
     /// Folders searched, in order: for `package://PKG/FILE` each folder's `PKG/FILE` (or
     /// `FILE` in a folder itself named `PKG`); for a relative name, after the URDF's folder,
@@ -121,8 +121,25 @@ pub struct MeshOptions {
     /// A mesh that cannot be used is an error ([`KinematicsError::Mesh`](crate::KinematicsError::Mesh)),
     /// not a [`LoadWarning`](crate::LoadWarning).
     pub strict: bool,
-    /// Caps the vertices of each mesh's collision hull ([`MeshPoints::max_hull_vertices`]).
+    /// Caps the vertices of each mesh's collision hull ([`MeshPoints::max_hull_vertices`]);
+    /// [`DEFAULT_MAX_HULL_VERTICES`] by default, `None` for exact hulls.
     pub max_hull_vertices: Option<usize>,
+}
+
+/// The cap on a mesh's collision hull unless a robot says otherwise: a hull of more vertices
+/// is simplified to this many and dilated so that it still contains the mesh (`nullspace
+/// check` prints by how much). Real robots' hulls of 300-1,200 vertices cost most of a
+/// self-collision step; at 64 a hull keeps within millimetres of its mesh (docs/robot-manifest.md).
+pub const DEFAULT_MAX_HULL_VERTICES: usize = 64;
+
+impl Default for MeshOptions {
+    fn default() -> Self {
+        MeshOptions {
+            search_paths: Vec::new(),
+            strict: false,
+            max_hull_vertices: Some(DEFAULT_MAX_HULL_VERTICES),
+        }
+    }
 }
 
 impl MeshOptions {

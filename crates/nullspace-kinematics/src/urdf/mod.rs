@@ -22,7 +22,7 @@ mod xml_depth;
 mod xml_scan;
 
 pub use collision::CollisionGeometry;
-pub use mesh::MeshOptions;
+pub use mesh::{DEFAULT_MAX_HULL_VERTICES, MeshOptions};
 pub use srdf::{DisabledPair, SrdfDocument};
 pub use xml_scan::MAX_XML_DEPTH;
 

@@ -15,6 +15,7 @@ mod config;
 mod data;
 mod hull;
 mod model;
+mod obb;
 mod pairs;
 mod self_pairs;
 mod srdf;

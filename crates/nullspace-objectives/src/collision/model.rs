@@ -8,6 +8,7 @@ use parry3d_f64::shape::SharedShape;
 
 use super::certified::certified_distance;
 use super::hull::{HullInfo, mesh_hull};
+use super::obb::{LocalBox, apart};
 use super::self_pairs::{SelfPairs, SelfProximity};
 use super::witness::{Approach, WitnessScratch};
 use super::{Obstacle, ObstacleShape, Proximity, to_pose, to_vector, z_to_y};
@@ -25,6 +26,8 @@ pub struct Body {
     hull: Option<HullInfo>,
     /// Bounding sphere in the body frame (centre, radius), for the broad phase.
     sphere: (Point3<f64>, f64),
+    /// Bounding box in the body frame, for the broad phase's second test.
+    local_box: LocalBox,
 }
 
 impl Body {
@@ -37,6 +40,7 @@ impl Body {
     ) -> Self {
         let sphere = shape.compute_local_bounding_sphere();
         let c = sphere.center;
+        let local_box = local_box(&shape);
         Body {
             link,
             on_platform,
@@ -44,6 +48,7 @@ impl Body {
             shape,
             hull,
             sphere: (Point3::new(c.x, c.y, c.z), sphere.radius),
+            local_box,
         }
     }
 
@@ -80,6 +85,8 @@ pub struct CollisionModel {
     obstacle_hulls: Vec<Option<HullInfo>>,
     /// World bounding spheres of the obstacles (centre, radius).
     obstacle_spheres: Vec<(Vector3<f64>, f64)>,
+    /// Bounding boxes of the obstacles in their frames.
+    obstacle_boxes: Vec<LocalBox>,
     self_pairs: SelfPairs,
     broad_phase: bool,
 }
@@ -185,6 +192,7 @@ impl CollisionModel {
                 ((o.pose * c).coords, sphere.radius)
             })
             .collect();
+        let obstacle_boxes = obstacle_shapes.iter().map(local_box).collect();
         Ok(CollisionModel {
             nv: robot.nv(),
             self_pairs: SelfPairs::new(robot, &bodies),
@@ -193,6 +201,7 @@ impl CollisionModel {
             obstacle_shapes,
             obstacle_hulls,
             obstacle_spheres,
+            obstacle_boxes,
             broad_phase: true,
         })
     }
@@ -275,17 +284,25 @@ impl CollisionModel {
             *pose = self.body_pose(model, data, q, b);
         }
         for (b, body) in self.bodies.iter().enumerate() {
-            let Some(pose) = poses[b] else {
+            let Some(world) = poses[b] else {
                 continue;
             };
-            let centre = (pose * body.sphere.0).coords;
-            let pose = to_pose(&pose);
+            let centre = (world * body.sphere.0).coords;
+            let pose = to_pose(&world);
             for (o, (obstacle, shape)) in
                 self.obstacles.iter().zip(&self.obstacle_shapes).enumerate()
             {
                 let (obstacle_centre, obstacle_radius) = self.obstacle_spheres[o];
                 if self.broad_phase
-                    && (centre - obstacle_centre).norm() - body.sphere.1 - obstacle_radius > within
+                    && ((centre - obstacle_centre).norm() - body.sphere.1 - obstacle_radius
+                        > within
+                        || apart(
+                            &body.local_box,
+                            &world,
+                            &self.obstacle_boxes[o],
+                            &obstacle.pose,
+                            within,
+                        ))
                 {
                     continue;
                 }
@@ -328,8 +345,11 @@ impl CollisionModel {
             };
             let (a, b) = (&self.bodies[p.a], &self.bodies[p.b]);
             if self.broad_phase
-                && ((pose_a * a.sphere.0) - (pose_b * b.sphere.0)).norm() - a.sphere.1 - b.sphere.1
+                && (((pose_a * a.sphere.0) - (pose_b * b.sphere.0)).norm()
+                    - a.sphere.1
+                    - b.sphere.1
                     > within
+                    || apart(&a.local_box, &pose_a, &b.local_box, &pose_b, within))
             {
                 continue;
             }
@@ -381,7 +401,9 @@ impl CollisionModel {
     ) -> Option<f64> {
         let (ba, bb) = (self.bodies.get(a)?, self.bodies.get(b)?);
         let (ca, cb) = (pose_a * ba.sphere.0, pose_b * bb.sphere.0);
-        if (ca - cb).norm() - ba.sphere.1 - bb.sphere.1 > within {
+        if (ca - cb).norm() - ba.sphere.1 - bb.sphere.1 > within
+            || apart(&ba.local_box, pose_a, &bb.local_box, pose_b, within)
+        {
             return None;
         }
         let (pa, pb) = (to_pose(pose_a), to_pose(pose_b));
@@ -545,5 +567,23 @@ fn within_reach(
             what: what(),
             extent,
         })
+    }
+}
+
+/// The box around `shape` in its own frame.
+fn local_box(shape: &SharedShape) -> LocalBox {
+    let aabb = shape.compute_local_aabb();
+    let (lo, hi) = (aabb.mins, aabb.maxs);
+    LocalBox {
+        centre: Point3::new(
+            (lo.x + hi.x) / 2.0,
+            (lo.y + hi.y) / 2.0,
+            (lo.z + hi.z) / 2.0,
+        ),
+        half: Vector3::new(
+            (hi.x - lo.x) / 2.0,
+            (hi.y - lo.y) / 2.0,
+            (hi.z - lo.z) / 2.0,
+        ),
     }
 }

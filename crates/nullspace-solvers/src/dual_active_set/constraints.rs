@@ -165,9 +165,18 @@ impl DualActiveSet {
     pub(super) fn most_violated(&self, problem: &VelocityProblem) -> Option<usize> {
         let mut best = None;
         let mut best_value = 0.0;
+        let rows = self.m + 2 * self.n..self.band_start();
         for id in self.m..self.ids() {
             if self.is_active[id] || self.is_bound_infinite(problem, id) {
                 continue;
+            }
+            // A row with no entries (a damper's pair out of reach, `0 <= 1`) is never violated
+            // when its bound holds at zero: skip its product (most rows of a large damper).
+            if rows.contains(&id) {
+                let row = id - rows.start;
+                if self.row_norm[row] == 0.0 && problem.constraint_bound[row] >= 0.0 {
+                    continue;
+                }
             }
             let (violation, scale) = self.value(problem, id);
             if violation <= ADD_TOLERANCE * scale {
