@@ -109,8 +109,9 @@ mod tests {
                 };
                 let ca = Cuboid::new(parry3d_f64::math::Vector::new(a.half.x, a.half.y, a.half.z));
                 let cb = Cuboid::new(parry3d_f64::math::Vector::new(b.half.x, b.half.y, b.half.z));
-                let d =
-                    query::distance(&to(&pa, &a.centre), &ca, &to(&pb, &b.centre), &cb).unwrap();
+                let d = query::distance(&to(&pa, &a.centre), &ca, &to(&pb, &b.centre), &cb)
+                    .unwrap()
+                    .distance;
                 assert!(
                     d > margin - 1e-9,
                     "called apart at {d} with margin {margin}"
