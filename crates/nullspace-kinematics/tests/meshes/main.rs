@@ -169,7 +169,10 @@ fn package_and_relative_names_resolve_through_the_search_paths() {
     assert_eq!(robot.chain().links[shapes[0].link].name, "arm");
     assert_eq!(shapes[0].origin.translation.z, 0.5);
     assert!(close(mesh.extents(), Vector3::new(0.1, 0.2, 0.3)));
-    assert_eq!(mesh.max_hull_vertices(), None);
+    assert_eq!(
+        mesh.max_hull_vertices(),
+        Some(nullspace_kinematics::DEFAULT_MAX_HULL_VERTICES)
+    );
 }
 
 #[test]
