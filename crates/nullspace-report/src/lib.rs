@@ -86,6 +86,9 @@ pub struct ReportInput<'a> {
     /// The self-collision damper's safety distance (m), drawn with the self clearance when
     /// the runs have one; `None` draws none.
     pub self_safety_distance: Option<f64>,
+    /// The collision damper's safety distance to obstacles (m), drawn with the clearance when
+    /// the runs have one; `None` draws none.
+    pub safety_distance: Option<f64>,
 }
 
 /// A rendered figure.

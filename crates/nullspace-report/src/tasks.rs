@@ -91,7 +91,11 @@ pub fn task_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
                                 .collect(),
                             // One axis: a colour per run; several: a colour per axis, the
                             // same for `x` and `rx` as in `tracking_errors`.
-                            color: if task.axes.len() == 1 { r } else { c },
+                            color: if task.axes.len() == 1 {
+                                crate::figures::run_color(r)
+                            } else {
+                                c
+                            },
                             dashed: r > 0,
                         });
                     }

@@ -116,6 +116,7 @@ fn input<'a>(
         table: (Vec::new(), Vec::new()),
         scenario: String::new(),
         self_safety_distance: Some(0.02),
+        safety_distance: Some(0.03),
     }
 }
 

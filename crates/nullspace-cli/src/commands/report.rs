@@ -39,6 +39,7 @@ pub fn files(
         table: table_cells(&summaries),
         scenario: first.scenario_text.clone(),
         self_safety_distance: first.self_safety_distance,
+        safety_distance: first.safety_distance,
     };
     let figures = nullspace_report::render(&input)?;
     let mut files = Vec::with_capacity(2 * figures.len() + 1);

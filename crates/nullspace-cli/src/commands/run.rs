@@ -57,8 +57,10 @@ pub struct RunResult {
     pub obstacles: Vec<Obstacle>,
     /// The scenario file's text after overrides are noted.
     pub scenario_text: String,
-    /// The safety distance of `[limits.self-collision-damper]`, when the scenario has one.
+    /// The safety distance of `[limits.self-collision-damper]`, or the default guard's.
     pub self_safety_distance: Option<f64>,
+    /// The safety distance of `[limits.collision-damper]`, when the scenario has one.
+    pub safety_distance: Option<f64>,
 }
 
 /// Runs a scenario in memory.
@@ -113,6 +115,12 @@ pub fn result(
             None => nullspace_kinematics::KinematicModel::self_collision(scenario.robot.as_ref())
                 .map(|_| nullspace_objectives::DEFAULT_SELF_COLLISION_DISTANCES.safety),
         },
+        safety_distance: scenario
+            .spec
+            .limits
+            .collision_damper
+            .as_ref()
+            .map(|config| config.safety_distance),
     }
 }
 

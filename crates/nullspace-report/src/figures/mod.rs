@@ -136,14 +136,14 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
     };
     for (r, run) in input.runs.iter().enumerate() {
         manipulability.series.push(labelled(
-            time_series(run.log, r, r, |k| run.log.manipulability[k]),
+            time_series(run.log, r, run_color(r), |k| run.log.manipulability[k]),
             "w",
             run.label,
             runs,
         ));
         if !run.log.clearance.is_empty() {
             clearance.series.push(labelled(
-                time_series(run.log, r, r, |k| run.log.clearance[k]),
+                time_series(run.log, r, run_color(r), |k| run.log.clearance[k]),
                 "clearance",
                 run.label,
                 runs,
@@ -152,14 +152,16 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
         // The self clearance (between the robot's own bodies), in colours after the runs'.
         if run.log.self_clearance.len() == run.log.rows() && run.log.rows() > 0 {
             clearance.series.push(labelled(
-                time_series(run.log, r, runs + r, |k| run.log.self_clearance[k].0),
+                time_series(run.log, r, run_color(runs + r), |k| {
+                    run.log.self_clearance[k].0
+                }),
                 "self clearance",
                 run.label,
                 runs,
             ));
         }
         timing.series.push(labelled(
-            time_series(run.log, r, r, |k| run.log.solve_us[k]),
+            time_series(run.log, r, run_color(r), |k| run.log.solve_us[k]),
             "step",
             run.label,
             runs,
@@ -178,6 +180,9 @@ pub fn specs(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             _ => clearance.title,
         };
         clearance.limits.push((0.0, "contact".into()));
+        if let Some(d) = input.safety_distance.filter(|_| has_obstacles) {
+            clearance.limits.push((d, format!("safety distance {d} m")));
+        }
         if let Some(d) = input.self_safety_distance.filter(|_| has_self) {
             clearance
                 .limits

@@ -151,7 +151,15 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             hull: solid.silhouette(&view),
         });
     }
+    // A comparison draws one 3D panel per run: overlaid, two robots of many bodies hide each
+    // other. The top view keeps them together.
+    let template = space.clone();
+    let mut spaces: Vec<Plot3d> = Vec::new();
     for (r, run) in input.runs.iter().enumerate() {
+        if runs > 1 {
+            spaces.push(std::mem::replace(&mut space, template.clone()));
+            space.title = format!("3D view: {}", run.label);
+        }
         let color = run_color(r);
         let log = run.log;
         let rows = sample_rows(log.rows());
@@ -214,6 +222,11 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             dashed: false,
         });
     }
+    spaces.push(space);
+    if runs > 1 {
+        // The first entry is the empty template the first run replaced.
+        spaces.remove(0);
+    }
     // The desired path last, on top of the actual ones.
     top.series.push(Series {
         label: "desired tool path".into(),
@@ -221,12 +234,14 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
         color: DESIRED,
         dashed: true,
     });
-    space.series.push(Series3d {
-        label: "desired tool path".into(),
-        points: first.hd.iter().map(|p| (p[0], p[1], p[2])).collect(),
-        color: DESIRED,
-        dashed: true,
-    });
+    for space in &mut spaces {
+        space.series.push(Series3d {
+            label: "desired tool path".into(),
+            points: first.hd.iter().map(|p| (p[0], p[1], p[2])).collect(),
+            color: DESIRED,
+            dashed: true,
+        });
+    }
     vec![
         FigureSpec {
             name: "strobe_top".into(),
@@ -238,7 +253,7 @@ pub(super) fn strobe_figures(input: &ReportInput<'_>) -> Vec<FigureSpec> {
             name: "strobe_3d".into(),
             task: None,
             title: "Stroboscopic view in 3D".into(),
-            panels: vec![Panel::Space(space)],
+            panels: spaces.into_iter().map(Panel::Space).collect(),
         },
     ]
 }
