@@ -207,3 +207,41 @@ def test_package_meshes_are_found_as_nullspace_finds_them(tmp_path: Path) -> Non
     assert resolve_mesh("meshes/arm.stl", mesh_folder / "pkg", []) == (
         mesh_folder / "pkg" / "meshes" / "arm.stl"
     )
+
+
+def akasha_copy(tmp_path: Path, edit) -> Path:
+    """AKASHA's robot and experiment 1 in ``tmp_path``, its URDF text passed through ``edit``."""
+    source = REPOSITORY / "robots/akasha"
+    for name in ("robot.toml", "experiment1.toml"):
+        (tmp_path / name).write_text((source / name).read_text())
+    (tmp_path / "akasha.urdf").write_text(edit((source / "akasha.urdf").read_text()))
+    return tmp_path
+
+
+def test_compiler_options_reach_mujoco(tmp_path: Path) -> None:
+    """A URDF whose inertia MuJoCo refuses (PR2's sensor_mount_link: A + B < C) compiles with
+    `compiler={"balanceinertia": True}`; unknown options and values are refused by name."""
+    folder = akasha_copy(tmp_path, lambda text: text.replace('izz="0.4"', 'izz="0.7"'))
+    robot = nullspace.Robot.load(folder / "robot.toml")
+    with pytest.raises(Exception, match="balanceinertia"):
+        build_model(robot)
+    plant = build_model(robot, compiler={"balanceinertia": True, "inertiafromgeom": "auto"})
+    assert plant.model.nbody > 1
+    with pytest.raises(ValueError, match="unknown MuJoCo compiler option `balanceinertias`"):
+        build_model(robot, compiler={"balanceinertias": True})
+    with pytest.raises(ValueError, match="inertiafromgeom"):
+        build_model(robot, compiler={"inertiafromgeom": "sometimes"})
+
+
+def test_an_effort_limit_gravity_needs_is_warned_once(tmp_path: Path) -> None:
+    """The shoulder of an arm too weak to carry itself (PR2's did, 0.37 m off without a word):
+    one warning naming the joint, not one per step."""
+    def weaken(text: str) -> str:
+        head, tail = text.split('<joint name="q2"', 1)
+        return head + '<joint name="q2"' + tail.replace('effort="10"', 'effort="0.05"', 1)
+
+    folder = akasha_copy(tmp_path, weaken)
+    scenario = nullspace.Scenario.load(folder / "experiment1.toml", ["duration=0.5"])
+    with pytest.warns(UserWarning, match="joint `q2`: gravity compensation needs") as record:
+        run_closed_loop(scenario)
+    assert sum("joint `q2`" in str(w.message) for w in record) == 1

@@ -9,6 +9,8 @@ MuJoCo integrate ``T0 / timestep`` physics steps. The errors it logs are the con
 
 from __future__ import annotations
 
+import warnings
+
 import dataclasses
 from typing import TYPE_CHECKING, Any, Optional
 
@@ -99,7 +101,9 @@ def run_closed_loop(
         duration: overrides the scenario's duration, s.
         model_options: passed to :func:`~.model.model_for_scenario` (``timestep``,
             ``velocity_time_constant``, ``link_radius``, ``gravity_compensation``,
-            ``saturate_velocity``, ``srdf_path``, ``exclude_initial_contacts``).
+            ``saturate_velocity``, ``srdf_path``, ``exclude_initial_contacts``, ``compiler``).
+
+    Warns once per joint whose gravity compensation needs more than its effort limit.
     """
     mujoco = import_mujoco()
     if plant is None:
@@ -118,6 +122,8 @@ def run_closed_loop(
 
     controller = scenario.controller()
     data = mujoco.MjData(plant.model)
+    # Joints whose gravity compensation went past their effort limit, warned about once each.
+    strained: set[int] = set()
     plant.set_state(data, scenario.q0)
 
     rows = steps + 1
@@ -159,6 +165,7 @@ def run_closed_loop(
             mujoco.mj_step(plant.model, data)
             most = max(most, int(data.ncon))
         contacts[k] = most
+        _warn_effort_limits(plant.model, data, strained)
 
     logged_name, logged = next(iter(task_errors.items()))
     kind = dict(zip(controller.task_names, controller.task_kinds)).get(logged_name)
@@ -188,6 +195,29 @@ def run_closed_loop(
         period=period,
         timestep=plant.timestep,
     )
+
+
+def _warn_effort_limits(model: Any, data: Any, strained: set[int]) -> None:
+    """Warns once per joint whose gravity compensation needs more than its effort limit: its
+    actuator saturates and the joint sags under the arm's weight (PR2's shoulder, whose tool
+    would otherwise end 0.37 m off without a word)."""
+    for joint in range(model.njnt):
+        if joint in strained or not model.jnt_actfrclimited[joint]:
+            continue
+        dof = int(model.jnt_dofadr[joint])
+        need = float(data.qfrc_gravcomp[dof])
+        low, high = (float(x) for x in model.jnt_actfrcrange[joint])
+        if need > high * (1 + 1e-9) or need < low * (1 + 1e-9):
+            strained.add(joint)
+            name = model.joint(joint).name
+            limit = high if need > 0 else low
+            warnings.warn(
+                f"joint `{name}`: gravity compensation needs {need:.3g} N m (or N), past its "
+                f"effort limit {limit:.3g}: its drive saturates and the joint sags under the "
+                "robot's weight (tracking suffers); raise the URDF's effort limit or lighten the "
+                "load",
+                stacklevel=3,
+            )
 
 
 def _frame_target(target: Any) -> Optional[FloatArray]:

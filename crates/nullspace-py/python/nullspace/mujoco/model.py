@@ -36,7 +36,7 @@ from __future__ import annotations
 import os
 import xml.etree.ElementTree as ElementTree
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional, Union
+from typing import TYPE_CHECKING, Any, Mapping, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -83,6 +83,7 @@ def build_model(
     saturate_velocity: bool = True,
     srdf_path: Optional[StrPath] = None,
     exclude_initial_contacts: bool = True,
+    compiler: Optional[Mapping[str, Any]] = None,
 ) -> MujocoPlant:
     """Builds the MuJoCo model of ``robot`` from the URDF it was loaded from.
 
@@ -104,6 +105,11 @@ def build_model(
             of contact (each with a warning): overlapping shapes at the start are a modelling
             shortcut (two links meeting at a joint), and would lock the joints from the
             first step.
+        compiler: MuJoCo compiler options set on the spec before it is compiled, by name
+            (``{"balanceinertia": True, "inertiafromgeom": "auto"}``: a URDF whose inertias
+            MuJoCo refuses, as PR2's ``sensor_mount_link``, compiles with them);
+            ``inertiafromgeom`` takes ``True``, ``False`` or ``"auto"``. An unknown name is a
+            ``ValueError`` listing the known ones.
 
     Returns:
         the compiled model and its coordinate maps.
@@ -121,6 +127,7 @@ def build_model(
     # refused by some MuJoCo releases: a milligram changes nothing and satisfies them all.
     spec.compiler.boundmass = 1e-6
     spec.compiler.boundinertia = 1e-12
+    _set_compiler_options(spec, compiler or {}, mujoco)
     spec.option.timestep = timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.gravity = [0.0, 0.0, -GRAVITY]
@@ -324,3 +331,30 @@ def _exclude_initial_contacts(spec: Any, model: Any, data: Any) -> list[str]:
                 f"links `{first}` and `{second}` overlap at q0: their contact is left out"
             )
     return warnings
+
+
+def _set_compiler_options(spec: Any, options: Mapping[str, Any], mujoco: Any) -> None:
+    """Sets MuJoCo compiler options on ``spec`` by name (see :func:`build_model`)."""
+    known = sorted(name for name in dir(spec.compiler) if not name.startswith("_"))
+    for name, value in options.items():
+        if name not in known:
+            raise ValueError(f"unknown MuJoCo compiler option `{name}` (known: {', '.join(known)})")
+        if name == "inertiafromgeom":
+            choices = {
+                True: mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE,
+                False: mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE,
+                "true": mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_TRUE,
+                "false": mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE,
+                "auto": mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO,
+            }
+            key = value.lower() if isinstance(value, str) else value
+            if key not in choices:
+                raise ValueError(
+                    f"MuJoCo compiler option `inertiafromgeom` is {value!r}; "
+                    "give True, False or \"auto\""
+                )
+            value = choices[key]
+        try:
+            setattr(spec.compiler, name, value)
+        except (TypeError, ValueError) as error:
+            raise ValueError(f"MuJoCo compiler option `{name}` = {value!r}: {error}") from error
