@@ -245,6 +245,11 @@ fn the_clearance_panel_draws_the_self_clearance_when_a_run_has_it() {
         "{plain:?}"
     );
     assert!(!plain.iter().any(|t| t.contains("self")), "{plain:?}");
+    // The collision damper's safety distance is drawn where there are obstacles.
+    assert!(
+        plain.contains(&"safety distance 0.03 m".to_string()),
+        "{plain:?}"
+    );
     for log in &mut logs {
         log.self_clearance = (0..41)
             .map(|k| (0.05 - 0.001 * k as f64, Some(0)))
@@ -302,6 +307,15 @@ fn stroboscopic_views_are_labelled_and_deterministic() {
     for axis in ["x [m]", "y [m]", "z [m]"] {
         assert!(space.contains(&axis.to_string()), "{space:?}");
     }
+    // Two runs in 3D: one panel each, not two robots overlaid.
+    for title in ["3D view: pseudo-inverse", "3D view: qp"] {
+        assert!(space.contains(&title.to_string()), "{space:?}");
+    }
+    let single = texts(&figures(&robot, &logs[..1])[1].svg);
+    assert!(
+        !single.iter().any(|t| t.starts_with("3D view: ")),
+        "{single:?}"
+    );
     let top = texts(&first[0].svg);
     for entry in [
         "tool path (pseudo-inverse)",
