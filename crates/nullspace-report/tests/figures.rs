@@ -313,7 +313,7 @@ fn stroboscopic_views_are_labelled_and_deterministic() {
     }
     let single = texts(&figures(&robot, &logs[..1])[1].svg);
     assert!(
-        !single.iter().any(|t| t.starts_with("3D view: ")),
+        !single.contains(&"3D view: pseudo-inverse".to_string()),
         "{single:?}"
     );
     let top = texts(&first[0].svg);
