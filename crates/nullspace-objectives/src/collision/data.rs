@@ -17,6 +17,10 @@ pub struct CollisionData {
     proximities: Vec<Proximity>,
     self_proximities: Vec<SelfProximity>,
     poses: Vec<Option<Isometry3<f64>>>,
+    /// Per self-collision pair, the normal its last query found (in the first body's frame):
+    /// the next query's GJK starts there, a few iterations from the answer when the robot has
+    /// moved one period.
+    warm: Vec<Option<parry3d_f64::math::Vector>>,
 }
 
 /// The smallest distance between two bodies of the robot at one step.
@@ -37,6 +41,7 @@ impl CollisionData {
             proximities: Vec::with_capacity(model.pairs()),
             self_proximities: Vec::with_capacity(model.self_pairs().pairs().len()),
             poses: vec![None; model.bodies().len()],
+            warm: vec![None; model.self_pairs().pairs().len()],
         }
     }
 
@@ -49,12 +54,14 @@ impl CollisionData {
     pub fn update(&mut self, model: &CollisionModel, config: &Configuration<'_>) {
         // Sized for its model when made; another model's bodies get room here (once).
         self.poses.resize(model.bodies().len(), None);
+        self.warm.resize(model.self_pairs().pairs().len(), None);
         model.query(
             config.model(),
             config.data(),
             config.q(),
             self.reach,
             &mut self.poses,
+            &mut self.warm,
             &mut self.proximities,
             &mut self.self_proximities,
         );

@@ -266,7 +266,8 @@ impl CollisionModel {
 
     /// Every body-obstacle pair closer than `within`, from parry, into `out`, and every
     /// self-collision pair closer than `within` into `self_out` (both cleared first); `poses`
-    /// holds each body's world pose (one entry per body, scratch space).
+    /// holds each body's world pose (one entry per body, scratch space), `warm` each self pair's
+    /// last normal (the next GJK's start).
     #[allow(clippy::too_many_arguments)]
     pub(super) fn query(
         &self,
@@ -275,6 +276,7 @@ impl CollisionModel {
         q: &[f64],
         within: f64,
         poses: &mut [Option<Isometry3<f64>>],
+        warm: &mut [Option<parry3d_f64::math::Vector>],
         out: &mut Vec<Proximity>,
         self_out: &mut Vec<SelfProximity>,
     ) {
@@ -354,12 +356,13 @@ impl CollisionModel {
                 continue;
             }
             let (parry_a, parry_b) = (to_pose(&pose_a), to_pose(&pose_b));
-            let Ok(Some(contact)) = query::contact(
+            let Some(contact) = warm_contact(
                 &parry_a,
                 a.shape.as_ref(),
                 &parry_b,
                 b.shape.as_ref(),
                 within,
+                warm.get_mut(pair),
             ) else {
                 continue;
             };
@@ -585,5 +588,57 @@ fn local_box(shape: &SharedShape) -> LocalBox {
             (hi.y - lo.y) / 2.0,
             (hi.z - lo.z) / 2.0,
         ),
+    }
+}
+
+/// `query::contact` between two shapes, its GJK started from `warm` (the normal of the pair's
+/// last query, in the first shape's frame) and `warm` left holding this query's: support-map
+/// shapes only (every shape we build), others through parry's dispatcher.
+fn warm_contact(
+    pose1: &parry3d_f64::math::Pose,
+    shape1: &dyn parry3d_f64::shape::Shape,
+    pose2: &parry3d_f64::math::Pose,
+    shape2: &dyn parry3d_f64::shape::Shape,
+    prediction: f64,
+    warm: Option<&mut Option<parry3d_f64::math::Vector>>,
+) -> Option<query::Contact> {
+    use parry3d_f64::query::details::contact_support_map_support_map_with_params;
+    use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
+    let (Some(g1), Some(g2), Some(warm)) = (shape1.as_support_map(), shape2.as_support_map(), warm)
+    else {
+        return query::contact(pose1, shape1, pose2, shape2, prediction).ok()?;
+    };
+    let pos12 = pose1.inv_mul(pose2);
+    let mut simplex = VoronoiSimplex::new();
+    match contact_support_map_support_map_with_params(
+        &pos12,
+        g1,
+        g2,
+        prediction,
+        &mut simplex,
+        *warm,
+    ) {
+        GJKResult::ClosestPoints(point1, point2_1, normal1) => {
+            *warm = Some(normal1);
+            let dist = (point2_1 - point1).dot(normal1);
+            let point2 = pos12.inverse_transform_point(point2_1);
+            let normal2 = pos12.rotation.inverse() * -normal1;
+            // World frame, as parry's `contact` gives it.
+            Some(query::Contact::new(
+                pose1.transform_point(point1),
+                pose2.transform_point(point2),
+                pose1.rotation * normal1,
+                pose2.rotation * normal2,
+                dist,
+            ))
+        }
+        GJKResult::NoIntersection(direction) => {
+            *warm = Some(direction);
+            None
+        }
+        _ => {
+            *warm = None;
+            None
+        }
     }
 }
