@@ -68,10 +68,11 @@ impl TrackingController {
             .with_command_before_previous(&self.command_before_previous)
             .with_acceleration_limits(self.acceleration_limits.as_ref());
         ctx.measured_tool = measured_tool.copied();
-        #[cfg(feature = "collision")]
         // Distances only when an objective or a limit reads them: a controller whose
         // self-collision guard is turned off pays nothing for the robot's pairs.
+        #[cfg(feature = "collision")]
         let reads = self.proximities_read;
+        #[cfg(feature = "collision")]
         let ctx = match &mut self.collision {
             Some((collision, data)) if reads => {
                 data.update(collision, &config);
