@@ -32,7 +32,7 @@ pub mod tasks;
 
 #[cfg(feature = "collision")]
 pub use collision::{
-    ALWAYS_SHARE, Body, CollisionData, CollisionModel, CollisionView, DisableReason, DisabledPair,
+    ALWAYS_SHARE, Body, CollisionData, CollisionModel, CollisionView, DisableReason, GeneratedPair,
     GeneratedSrdf, HullInfo, Obstacle, ObstacleConfig, ObstacleShape, PairDistance, Proximity,
     SelfClearance, SelfPair, SelfPairs, SelfProximity, THICKENING, WitnessScratch, generate_srdf,
 };

@@ -27,7 +27,7 @@ pub use hull::{HullInfo, THICKENING};
 pub use model::{Body, CollisionModel};
 pub use pairs::PairDistance;
 pub use self_pairs::{SelfPair, SelfPairs, SelfProximity};
-pub use srdf::{ALWAYS_SHARE, DisableReason, DisabledPair, GeneratedSrdf, generate_srdf};
+pub use srdf::{ALWAYS_SHARE, DisableReason, GeneratedPair, GeneratedSrdf, generate_srdf};
 pub use witness::WitnessScratch;
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};

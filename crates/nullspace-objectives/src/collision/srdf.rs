@@ -37,9 +37,10 @@ impl DisableReason {
 /// The share of samples in collision from which a pair counts as always colliding (MoveIt's).
 pub const ALWAYS_SHARE: f64 = 0.95;
 
-/// A disabled pair: its links (as the URDF names them, in name order) and why.
+/// A pair `generate_srdf` disables: its links (as the URDF names them, in name order) and why
+/// (an SRDF read back has its own `DisabledPair`, in nullspace-kinematics).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct DisabledPair {
+pub struct GeneratedPair {
     /// The two links.
     pub links: [String; 2],
     /// Why no check is needed.
@@ -51,7 +52,7 @@ pub struct DisabledPair {
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneratedSrdf {
     /// The pairs written as `<disable_collisions>`.
-    pub disabled: Vec<DisabledPair>,
+    pub disabled: Vec<GeneratedPair>,
     /// The pairs of links with bodies that sometimes collide: the ones a controller checks.
     pub checked: Vec<[String; 2]>,
     /// The configurations sampled.
@@ -187,7 +188,7 @@ pub fn generate_srdf(
         for lb in la + 1..by_link.len() {
             match rules.exclusion(by_link[la].0, by_link[lb].0) {
                 Some(PairExclusion::SameGroup | PairExclusion::Adjacent) => {
-                    disabled.push(DisabledPair {
+                    disabled.push(GeneratedPair {
                         links: pair_names(la, lb),
                         reason: DisableReason::Adjacent,
                     })
@@ -201,7 +202,7 @@ pub fn generate_srdf(
     let mut sampled = Vec::new();
     for (k, &(la, lb)) in candidates.iter().enumerate() {
         if hits[k] > 0 {
-            disabled.push(DisabledPair {
+            disabled.push(GeneratedPair {
                 links: pair_names(la, lb),
                 reason: DisableReason::Default,
             });
@@ -235,7 +236,7 @@ pub fn generate_srdf(
             None
         };
         match reason {
-            Some(reason) => disabled.push(DisabledPair {
+            Some(reason) => disabled.push(GeneratedPair {
                 links: pair_names(la, lb),
                 reason,
             }),
