@@ -371,3 +371,79 @@ fn srdf_generates_a_deterministic_srdf_that_loads_back() {
         assert!(kept.contains(&pair(line)), "{line} not kept:\n{check}");
     }
 }
+
+/// A door turning onto a wall it meets face to face: the closest points sit at the hinge end,
+/// which does not move, while the far end closes at full speed; the closest points' row alone
+/// let it through the safety distance at the moment the faces turn parallel. The rows at the
+/// contact manifold's corners hold the whole face to the guard's 0.01 m.
+#[test]
+fn the_guard_holds_flat_faces_that_turn_onto_each_other() {
+    let dir = tempfile::tempdir().unwrap();
+    // The wall's face is the line at 30 degrees from the hinge, 0.02 m off it; a sphere on the
+    // middle link (far away) keeps the wall and the door from being adjacent.
+    let urdf = r#"<robot name="door">
+  <link name="base"><collision><origin xyz="0.1299 0.0750 0" rpy="0 0 0.5236"/><geometry><box size="0.6 0.02 0.2"/></geometry></collision></link>
+  <link name="mid"><collision><origin xyz="0 0 -2"/><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <link name="door"><collision><origin xyz="0.15 0 0"/><geometry><box size="0.3 0.01 0.1"/></geometry></collision></link>
+  <joint name="j0" type="revolute"><parent link="base"/><child link="mid"/><origin xyz="0 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="2" effort="1"/></joint>
+  <joint name="j1" type="revolute"><parent link="mid"/><child link="door"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" velocity="2" effort="1"/></joint>
+</robot>"#;
+    // Offset the wall along its normal (sin, cos of 30 degrees) so that its face is 0.0155 m
+    // from the hinge line: the door's face meets it 0.0105 m apart, just outside the guard's
+    // 0.01 m.
+    let urdf = urdf.replace(
+        "xyz=\"0.1299 0.0750 0\"",
+        &format!(
+            "xyz=\"{} {} 0\"",
+            0.1299 - 0.0155 * 0.5 - 0.01 * 0.5,
+            0.0750 + 0.0155 * 0.8660 + 0.01 * 0.8660
+        ),
+    );
+    std::fs::write(dir.path().join("door.urdf"), urdf).unwrap();
+    std::fs::write(
+        dir.path().join("robot.toml"),
+        "name = \"door\"\nurdf = \"door.urdf\"\ntip_link = \"door\"\n\n[base]\nkind = \"fixed\"\nlink = \"base\"\n\n[collision]\nself_collision = true\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("close.toml"),
+        r#"name = "door-close"
+robot = "robot.toml"
+duration = 3.0
+period = 0.01
+plant = "exact"
+solver = "qp"
+
+[[tasks]]
+name = "door"
+kind = "posture"
+priority = 1
+gains = [0.9]
+targets = { j0 = 0.0, j1 = 0.9 }
+
+[initial]
+q = [0.0, 0.0]
+"#,
+    )
+    .unwrap();
+    let pairs = nullspace(&[
+        "inspect",
+        dir.path().join("robot.toml").to_str().unwrap(),
+        "--pairs",
+        "--json",
+    ]);
+    assert!(pairs.contains("\"door\""), "{pairs}");
+    let out = dir.path().join("out");
+    let printed = support::run_scenario(
+        dir.path().join("close.toml").to_str().unwrap(),
+        "qp",
+        &[],
+        &out,
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let min = summary["self_clearance"]["min"].as_f64().unwrap();
+    assert!(min >= 0.01 - 5e-4, "self clearance {min}:\n{printed}");
+}

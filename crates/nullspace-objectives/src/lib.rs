@@ -46,7 +46,8 @@ pub use limits::{
 #[cfg(feature = "collision")]
 pub use limits::{
     CollisionDamper, CollisionDamperConfig, DEFAULT_SELF_COLLISION_DISTANCES,
-    DEFAULT_SELF_COLLISION_GAIN, SelfCollisionDamper, SelfCollisionDamperConfig,
+    DEFAULT_SELF_COLLISION_GAIN, SELF_DAMPER_MANIFOLD_ROWS, SelfCollisionDamper,
+    SelfCollisionDamperConfig,
 };
 #[cfg(feature = "collision")]
 pub use objectives::{

@@ -278,10 +278,14 @@ fn repulsion_opens_the_closest_pair_and_the_damper_bounds_its_approach() {
     let opened = after.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(opened > closest, "closest pair {closest} -> {opened}");
 
-    // One row per kept pair; the rows of pairs within reach bound their approach rate.
+    // One row per kept pair, then the pool of manifold corners; the rows of pairs within
+    // reach bound their approach rate.
     let mut damper = SelfCollisionDamper::new(&model, distances_cfg, 0.5).unwrap();
     let n = damper.rows();
-    assert_eq!(n, model.self_pairs().pairs().len());
+    assert_eq!(
+        n,
+        model.self_pairs().pairs().len() + nullspace_objectives::SELF_DAMPER_MANIFOLD_ROWS
+    );
     let (mut g, mut h) = (DMatrix::zeros(n, robot.nv()), DVector::zeros(n));
     let previous = DVector::zeros(robot.nv());
     with_context(&robot, &FOLDED, 3, &previous, Some(&model), |ctx| {

@@ -199,6 +199,26 @@ impl<'a> CollisionView<'a> {
         )
     }
 
+    /// [`CollisionModel::self_manifold`] at the configuration of `config`.
+    pub fn self_manifold(
+        &self,
+        config: &Configuration<'_>,
+        proximity: &SelfProximity,
+        scratch: &mut WitnessScratch,
+        points: &mut Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>, f64)>,
+        out: &mut Vec<SelfProximity>,
+    ) {
+        self.model.self_manifold(
+            config.model(),
+            config.data(),
+            config.q(),
+            proximity,
+            scratch,
+            points,
+            out,
+        );
+    }
+
     /// [`CollisionModel::self_approach_rates`] at the configuration of `config`.
     pub fn self_approach_rates(
         &self,

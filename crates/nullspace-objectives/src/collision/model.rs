@@ -462,6 +462,55 @@ impl CollisionModel {
         }
     }
 
+    /// The points of a self-collision pair's contact manifold as proximities of the pair (its
+    /// normal, each point's own separation along it) into `out` (cleared first): the places a
+    /// damper must hold besides the closest points, where two flat faces meet.
+    #[allow(clippy::too_many_arguments)]
+    pub fn self_manifold(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &SelfProximity,
+        scratch: &mut WitnessScratch,
+        points: &mut Vec<(Vector3<f64>, Vector3<f64>, f64)>,
+        out: &mut Vec<SelfProximity>,
+    ) {
+        out.clear();
+        let Some(pair) = self.self_pairs.pairs().get(proximity.pair) else {
+            return;
+        };
+        let (Some(pose_a), Some(pose_b)) = (
+            self.body_pose(model, data, q, pair.a),
+            self.body_pose(model, data, q, pair.b),
+        ) else {
+            return;
+        };
+        scratch.manifold_points(
+            &Approach {
+                pose1: &pose_a,
+                shape1: self.bodies[pair.a].shape.as_ref(),
+                pose2: &pose_b,
+                shape2: self.bodies[pair.b].shape.as_ref(),
+                normal: proximity.normal,
+                distance: proximity.distance,
+                point1: proximity.point_a,
+                point2: proximity.point_b,
+            },
+            points,
+        );
+        out.extend(
+            points
+                .iter()
+                .map(|&(point_a, point_b, distance)| SelfProximity {
+                    point_a,
+                    point_b,
+                    distance,
+                    ..*proximity
+                }),
+        );
+    }
+
     /// [`spread_witness`](Self::spread_witness) for a self-collision proximity.
     pub fn self_spread_witness(
         &self,

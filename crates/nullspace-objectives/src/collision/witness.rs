@@ -59,6 +59,50 @@ pub(super) struct Approach<'a> {
 }
 
 impl WitnessScratch {
+    /// The points of `approach`'s contact manifold, world, on shape 1 and shape 2, each with
+    /// its separation along the normal, into `out` (cleared first); none when a shape has no
+    /// polygonal features (a ball).
+    pub(super) fn manifold_points(
+        &mut self,
+        approach: &Approach<'_>,
+        out: &mut Vec<(Vector3<f64>, Vector3<f64>, f64)>,
+    ) {
+        out.clear();
+        let (Some((pfm1, border1)), Some((pfm2, border2))) = (
+            approach.shape1.as_polygonal_feature_map(),
+            approach.shape2.as_polygonal_feature_map(),
+        ) else {
+            return;
+        };
+        let local_n1 = approach.pose1.rotation.inverse() * approach.normal;
+        let local_n2 = approach.pose2.rotation.inverse() * -approach.normal;
+        let pos12 = to_pose(&(approach.pose1.inverse() * approach.pose2));
+        let (local_n1, local_n2) = (to_glam(&local_n1), to_glam(&local_n2));
+        pfm1.local_support_feature(local_n1, &mut self.feature1);
+        pfm2.local_support_feature(local_n2, &mut self.feature2);
+        self.manifold.points.clear();
+        PolygonalFeature::contacts(
+            &pos12,
+            &pos12.inverse(),
+            local_n1,
+            local_n2,
+            &self.feature1,
+            &self.feature2,
+            &mut self.manifold,
+            false,
+        );
+        for contact in &self.manifold.points {
+            let p1 = to_vector(contact.local_p1 + local_n1 * border1);
+            let p2 = to_vector(contact.local_p2 + local_n2 * border2);
+            let world1 = (approach.pose1 * Point3::from(p1)).coords;
+            let world2 = (approach.pose2 * Point3::from(p2)).coords;
+            let distance = contact.dist - border1 - border2;
+            if distance.is_finite() && world1.iter().chain(world2.iter()).all(|x| x.is_finite()) {
+                out.push((world1, world2, distance));
+            }
+        }
+    }
+
     /// The spread witnesses (world) on shape 1 and shape 2 of `approach`. The closest points
     /// themselves when `spread` is 0, when a shape has no polygonal features (a ball: its
     /// closest point never jumps) or when the manifold is empty; the closest points keep the

@@ -22,8 +22,8 @@ pub use jerk_braking::jerk_braking_speed;
 pub use position::{PositionLimit, PositionLimitConfig};
 #[cfg(feature = "collision")]
 pub use self_damper::{
-    DEFAULT_SELF_COLLISION_DISTANCES, DEFAULT_SELF_COLLISION_GAIN, SelfCollisionDamper,
-    SelfCollisionDamperConfig,
+    DEFAULT_SELF_COLLISION_DISTANCES, DEFAULT_SELF_COLLISION_GAIN, SELF_DAMPER_MANIFOLD_ROWS,
+    SelfCollisionDamper, SelfCollisionDamperConfig,
 };
 pub use velocity::VelocityLimit;
 pub use wheel_speed::{WheelSpeedLimit, WheelSpeedLimitConfig};

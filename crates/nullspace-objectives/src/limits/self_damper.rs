@@ -5,7 +5,8 @@ use nalgebra::{DMatrix, DVector, Matrix6xX};
 
 use crate::config::as_field;
 use crate::{
-    BuildContext, CollisionModel, Distances, Limit, LimitConfig, ObjectiveError, StepContext,
+    BuildContext, CollisionModel, Distances, Limit, LimitConfig, ObjectiveError, SelfProximity,
+    StepContext, WitnessScratch,
 };
 
 /// The self-collision guard a controller installs by default when its robot has
@@ -123,6 +124,42 @@ pub struct SelfCollisionDamper {
     distances: Distances,
     gain: f64,
     jacobians: [Matrix6xX<f64>; 2],
+    scratch: SelfManifoldScratch,
+}
+
+/// Rows shared by the pairs nearest their safety distance, beyond one row per pair at its
+/// closest points: up to three more points of each near pair's contact manifold. Where two flat
+/// faces meet, the closest points' row alone lets the faces' far ends close faster than the
+/// bound as they turn (PR2's palms passed 7 mm below the safety distance); the approach rate is
+/// affine in the point, so rows at the manifold's corners hold the whole overlap to the bound.
+/// A fixed pool keeps the problem's shape (and its size near one row per pair).
+pub const SELF_DAMPER_MANIFOLD_ROWS: usize = 24;
+
+/// Manifold rows per near pair at most.
+const MANIFOLD_ROWS_PER_PAIR: usize = 3;
+
+/// The share of the influence band, from the safety distance, within which a pair gets its
+/// manifold rows besides the closest points' row.
+const MANIFOLD_BAND: f64 = 0.25;
+
+/// Buffers of the manifold rows, sized once so that a step allocates nothing.
+struct SelfManifoldScratch {
+    witness: WitnessScratch,
+    points: Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>, f64)>,
+    proximities: Vec<SelfProximity>,
+    /// Manifold points of the near pairs, for the pool.
+    candidates: Vec<SelfProximity>,
+}
+
+impl Default for SelfManifoldScratch {
+    fn default() -> Self {
+        SelfManifoldScratch {
+            witness: WitnessScratch::default(),
+            points: Vec::with_capacity(32),
+            proximities: Vec::with_capacity(32),
+            candidates: Vec::with_capacity(256),
+        }
+    }
 }
 
 impl SelfCollisionDamper {
@@ -140,6 +177,7 @@ impl SelfCollisionDamper {
             jacobians: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
             distances,
             gain,
+            scratch: SelfManifoldScratch::default(),
         })
     }
 
@@ -152,6 +190,7 @@ impl SelfCollisionDamper {
             jacobians: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
             distances: DEFAULT_SELF_COLLISION_DISTANCES,
             gain: DEFAULT_SELF_COLLISION_GAIN,
+            scratch: SelfManifoldScratch::default(),
         }
     }
 
@@ -178,7 +217,11 @@ impl Limit for SelfCollisionDamper {
     }
 
     fn rows(&self) -> usize {
-        self.pairs
+        if self.pairs == 0 {
+            0
+        } else {
+            self.pairs + SELF_DAMPER_MANIFOLD_ROWS
+        }
     }
 
     fn write_rows(
@@ -190,15 +233,57 @@ impl Limit for SelfCollisionDamper {
         g.fill(0.0);
         h.fill(1.0);
         let collision = ctx.require_collision("self-collision constraint")?;
+        let scratch = &mut self.scratch;
+        scratch.candidates.clear();
+        let near = self.distances.safety
+            + MANIFOLD_BAND * (self.distances.influence - self.distances.safety);
         for p in collision.self_within(self.distances.influence) {
-            let row = p.pair;
-            if row >= self.pairs {
+            if p.pair >= self.pairs {
                 continue;
             }
+            let row = p.pair;
             collision.self_approach_rates(ctx.config(), p, &mut self.jacobians, |i, rate| {
                 g[(row, i)] = rate
             });
             h[row] = self.distances.damper_bound(p.distance, self.gain);
+            // Far from the safety distance the bound leaves room for a face's far end.
+            if p.distance > near {
+                continue;
+            }
+            collision.self_manifold(
+                ctx.config(),
+                p,
+                &mut scratch.witness,
+                &mut scratch.points,
+                &mut scratch.proximities,
+            );
+            scratch
+                .proximities
+                .sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+            let distinct = scratch.proximities.iter().filter(|m| {
+                (m.point_a - p.point_a).norm() >= 1e-4 || (m.point_b - p.point_b).norm() >= 1e-4
+            });
+            for m in distinct.take(MANIFOLD_ROWS_PER_PAIR) {
+                if scratch.candidates.len() < scratch.candidates.capacity() {
+                    scratch.candidates.push(*m);
+                }
+            }
+        }
+        // The pool goes to the nearest points over all pairs.
+        scratch
+            .candidates
+            .sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+        for (j, m) in scratch
+            .candidates
+            .iter()
+            .take(SELF_DAMPER_MANIFOLD_ROWS)
+            .enumerate()
+        {
+            let row = self.pairs + j;
+            collision.self_approach_rates(ctx.config(), m, &mut self.jacobians, |i, rate| {
+                g[(row, i)] = rate
+            });
+            h[row] = self.distances.damper_bound(m.distance, self.gain);
         }
         Ok(())
     }
