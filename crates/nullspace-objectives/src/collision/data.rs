@@ -205,7 +205,6 @@ impl<'a> CollisionView<'a> {
         config: &Configuration<'_>,
         proximity: &SelfProximity,
         scratch: &mut WitnessScratch,
-        points: &mut Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>, f64)>,
         out: &mut Vec<SelfProximity>,
     ) {
         self.model.self_manifold(
@@ -214,7 +213,6 @@ impl<'a> CollisionView<'a> {
             config.q(),
             proximity,
             scratch,
-            points,
             out,
         );
     }

@@ -462,10 +462,34 @@ impl CollisionModel {
         }
     }
 
+    /// `f` of a self-collision proximity's approach (both bodies' poses and shapes at `q`),
+    /// or `None` when the pair or a pose is unknown.
+    fn with_self_approach<R>(
+        &self,
+        model: &dyn KinematicModel,
+        data: &KinematicsData,
+        q: &[f64],
+        proximity: &SelfProximity,
+        f: impl FnOnce(&Approach<'_>) -> R,
+    ) -> Option<R> {
+        let pair = self.self_pairs.pairs().get(proximity.pair)?;
+        let pose_a = self.body_pose(model, data, q, pair.a)?;
+        let pose_b = self.body_pose(model, data, q, pair.b)?;
+        Some(f(&Approach {
+            pose1: &pose_a,
+            shape1: self.bodies[pair.a].shape.as_ref(),
+            pose2: &pose_b,
+            shape2: self.bodies[pair.b].shape.as_ref(),
+            normal: proximity.normal,
+            distance: proximity.distance,
+            point1: proximity.point_a,
+            point2: proximity.point_b,
+        }))
+    }
+
     /// The points of a self-collision pair's contact manifold as proximities of the pair (its
     /// normal, each point's own separation along it) into `out` (cleared first): the places a
     /// damper must hold besides the closest points, where two flat faces meet.
-    #[allow(clippy::too_many_arguments)]
     pub fn self_manifold(
         &self,
         model: &dyn KinematicModel,
@@ -473,42 +497,22 @@ impl CollisionModel {
         q: &[f64],
         proximity: &SelfProximity,
         scratch: &mut WitnessScratch,
-        points: &mut Vec<(Vector3<f64>, Vector3<f64>, f64)>,
         out: &mut Vec<SelfProximity>,
     ) {
         out.clear();
-        let Some(pair) = self.self_pairs.pairs().get(proximity.pair) else {
-            return;
-        };
-        let (Some(pose_a), Some(pose_b)) = (
-            self.body_pose(model, data, q, pair.a),
-            self.body_pose(model, data, q, pair.b),
-        ) else {
-            return;
-        };
-        scratch.manifold_points(
-            &Approach {
-                pose1: &pose_a,
-                shape1: self.bodies[pair.a].shape.as_ref(),
-                pose2: &pose_b,
-                shape2: self.bodies[pair.b].shape.as_ref(),
-                normal: proximity.normal,
-                distance: proximity.distance,
-                point1: proximity.point_a,
-                point2: proximity.point_b,
-            },
-            points,
-        );
-        out.extend(
-            points
-                .iter()
-                .map(|&(point_a, point_b, distance)| SelfProximity {
-                    point_a,
-                    point_b,
-                    distance,
-                    ..*proximity
-                }),
-        );
+        self.with_self_approach(model, data, q, proximity, |approach| {
+            let points = scratch.manifold_points(approach);
+            out.extend(
+                points
+                    .iter()
+                    .map(|&(point_a, point_b, distance)| SelfProximity {
+                        point_a,
+                        point_b,
+                        distance,
+                        ..*proximity
+                    }),
+            );
+        });
     }
 
     /// [`spread_witness`](Self::spread_witness) for a self-collision proximity.
@@ -521,33 +525,15 @@ impl CollisionModel {
         spread: f64,
         scratch: &mut WitnessScratch,
     ) -> SelfProximity {
-        let Some(pair) = self.self_pairs.pairs().get(proximity.pair) else {
-            return *proximity;
-        };
-        let (Some(pose_a), Some(pose_b)) = (
-            self.body_pose(model, data, q, pair.a),
-            self.body_pose(model, data, q, pair.b),
-        ) else {
-            return *proximity;
-        };
-        let (point_a, point_b) = scratch.spread(
-            &Approach {
-                pose1: &pose_a,
-                shape1: self.bodies[pair.a].shape.as_ref(),
-                pose2: &pose_b,
-                shape2: self.bodies[pair.b].shape.as_ref(),
-                normal: proximity.normal,
-                distance: proximity.distance,
-                point1: proximity.point_a,
-                point2: proximity.point_b,
-            },
-            spread,
-        );
-        SelfProximity {
-            point_a,
-            point_b,
-            ..*proximity
-        }
+        self.with_self_approach(model, data, q, proximity, |approach| {
+            let (point_a, point_b) = scratch.spread(approach, spread);
+            SelfProximity {
+                point_a,
+                point_b,
+                ..*proximity
+            }
+        })
+        .unwrap_or(*proximity)
     }
 
     /// The approach rate of a self-collision proximity: writes `n^T (J_a - J_b)` (one entry

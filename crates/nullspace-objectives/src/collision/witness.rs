@@ -30,6 +30,8 @@ pub struct WitnessScratch {
     manifold: ContactManifold<(), ()>,
     feature1: PolygonalFeature,
     feature2: PolygonalFeature,
+    /// The manifold's points, world, with their separations.
+    points: Vec<(Vector3<f64>, Vector3<f64>, f64)>,
 }
 
 impl Default for WitnessScratch {
@@ -40,6 +42,7 @@ impl Default for WitnessScratch {
             manifold,
             feature1: PolygonalFeature::default(),
             feature2: PolygonalFeature::default(),
+            points: Vec::with_capacity(MANIFOLD_CAPACITY),
         }
     }
 }
@@ -60,19 +63,17 @@ pub(super) struct Approach<'a> {
 
 impl WitnessScratch {
     /// The points of `approach`'s contact manifold, world, on shape 1 and shape 2, each with
-    /// its separation along the normal, into `out` (cleared first); none when a shape has no
-    /// polygonal features (a ball).
+    /// its separation along the normal; none when a shape has no polygonal features (a ball).
     pub(super) fn manifold_points(
         &mut self,
         approach: &Approach<'_>,
-        out: &mut Vec<(Vector3<f64>, Vector3<f64>, f64)>,
-    ) {
-        out.clear();
+    ) -> &[(Vector3<f64>, Vector3<f64>, f64)] {
+        self.points.clear();
         let (Some((pfm1, border1)), Some((pfm2, border2))) = (
             approach.shape1.as_polygonal_feature_map(),
             approach.shape2.as_polygonal_feature_map(),
         ) else {
-            return;
+            return &self.points;
         };
         let local_n1 = approach.pose1.rotation.inverse() * approach.normal;
         let local_n2 = approach.pose2.rotation.inverse() * -approach.normal;
@@ -98,15 +99,18 @@ impl WitnessScratch {
             let world2 = (approach.pose2 * Point3::from(p2)).coords;
             let distance = contact.dist - border1 - border2;
             if distance.is_finite() && world1.iter().chain(world2.iter()).all(|x| x.is_finite()) {
-                out.push((world1, world2, distance));
+                self.points.push((world1, world2, distance));
             }
         }
+        &self.points
     }
 
-    /// The spread witnesses (world) on shape 1 and shape 2 of `approach`. The closest points
-    /// themselves when `spread` is 0, when a shape has no polygonal features (a ball: its
-    /// closest point never jumps) or when the manifold is empty; the closest points keep the
-    /// weight `1 - max_i w_i`, so that they count only where the manifold misses the contact.
+    /// The spread witnesses (world) on shape 1 and shape 2 of `approach`: its manifold's points
+    /// ([`manifold_points`](Self::manifold_points)) weighted by [`witness_weight`]. The closest
+    /// points themselves when `spread` is 0, when a shape has no polygonal features (a ball:
+    /// its closest point never jumps) or when the manifold is empty; the closest points keep
+    /// the weight `1 - max_i w_i`, so that they count only where the manifold misses the
+    /// contact.
     pub(super) fn spread(
         &mut self,
         approach: &Approach<'_>,
@@ -116,42 +120,15 @@ impl WitnessScratch {
         if spread <= 0.0 {
             return closest;
         }
-        let (Some((pfm1, border1)), Some((pfm2, border2))) = (
-            approach.shape1.as_polygonal_feature_map(),
-            approach.shape2.as_polygonal_feature_map(),
-        ) else {
-            return closest;
-        };
-        let local_n1 = approach.pose1.rotation.inverse() * approach.normal;
-        let local_n2 = approach.pose2.rotation.inverse() * -approach.normal;
-        let pos12 = approach.pose1.inverse() * approach.pose2;
-        let (local_n1, local_n2) = (to_glam(&local_n1), to_glam(&local_n2));
-        pfm1.local_support_feature(local_n1, &mut self.feature1);
-        pfm2.local_support_feature(local_n2, &mut self.feature2);
-        self.manifold.points.clear();
-        let pos12 = to_pose(&pos12);
-        PolygonalFeature::contacts(
-            &pos12,
-            &pos12.inverse(),
-            local_n1,
-            local_n2,
-            &self.feature1,
-            &self.feature2,
-            &mut self.manifold,
-            false,
-        );
         let (mut sum1, mut sum2, mut total, mut heaviest) =
             (Vector3::zeros(), Vector3::zeros(), 0.0, 0.0_f64);
-        for contact in &self.manifold.points {
-            let excess = contact.dist - border1 - border2 - approach.distance;
-            let weight = witness_weight(excess, spread);
+        for &(p1, p2, distance) in self.manifold_points(approach) {
+            let weight = witness_weight(distance - approach.distance, spread);
             if weight <= 0.0 {
                 continue;
             }
-            let p1 = to_vector(contact.local_p1 + local_n1 * border1);
-            let p2 = to_vector(contact.local_p2 + local_n2 * border2);
-            sum1 += weight * (approach.pose1 * Point3::from(p1)).coords;
-            sum2 += weight * (approach.pose2 * Point3::from(p2)).coords;
+            sum1 += weight * p1;
+            sum2 += weight * p2;
             total += weight;
             heaviest = heaviest.max(weight);
         }

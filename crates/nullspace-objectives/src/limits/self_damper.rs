@@ -145,7 +145,6 @@ const MANIFOLD_BAND: f64 = 0.25;
 /// Buffers of the manifold rows, sized once so that a step allocates nothing.
 struct SelfManifoldScratch {
     witness: WitnessScratch,
-    points: Vec<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>, f64)>,
     proximities: Vec<SelfProximity>,
     /// Manifold points of the near pairs, for the pool.
     candidates: Vec<SelfProximity>,
@@ -155,7 +154,6 @@ impl Default for SelfManifoldScratch {
     fn default() -> Self {
         SelfManifoldScratch {
             witness: WitnessScratch::default(),
-            points: Vec::with_capacity(32),
             proximities: Vec::with_capacity(32),
             candidates: Vec::with_capacity(256),
         }
@@ -254,7 +252,6 @@ impl Limit for SelfCollisionDamper {
                 ctx.config(),
                 p,
                 &mut scratch.witness,
-                &mut scratch.points,
                 &mut scratch.proximities,
             );
             scratch
